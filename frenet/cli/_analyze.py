@@ -1,0 +1,158 @@
+"""The ``analyze`` and ``compare`` verbs."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from frenet.cli._common import (
+    EXIT_OK,
+    add_input_options,
+    analyze_input,
+    check_output,
+)
+from frenet.cli._summary import print_hunting, print_sections, print_summary
+from frenet.errors import UsageError
+
+__all__ = ["add_analyze", "add_compare"]
+
+
+def _check_plots_dir(path: Path | None, option: str) -> None:
+    """Check a figure folder before any work: not a file, and matplotlib installed."""
+    if path is None:
+        return
+    if path.exists() and not path.is_dir():
+        raise UsageError(f"{option} {path}: exists and is not a directory")
+    from frenet.optional import require
+
+    require("plot", where=f"{option} {path}")
+
+
+def _check_analyze_outputs(args: argparse.Namespace) -> None:
+    """Check every output of ``frenet analyze`` before the input is read."""
+    from frenet.fileio import TABLE_SUFFIXES
+
+    check_output(args.out, "--out", TABLE_SUFFIXES)
+    check_output(args.summary, "--summary", (".json",))
+    check_output(args.rrd, "--rrd", (".rrd",))
+    check_output(args.report, "--report", (".html", ".htm"))
+    _check_plots_dir(args.plots, "--plots")
+    if args.report is not None:
+        from frenet.optional import require
+
+        require("plot", where=f"--report {args.report}")
+
+
+def _run_analyze(args: argparse.Namespace) -> int:
+    _check_analyze_outputs(args)
+    results = analyze_input(args, args.input)
+    if args.out:
+        results.write(args.out)
+    if args.summary:
+        results.write_summary(args.summary)
+    if args.rrd:
+        from frenet.rerun_bridge import save_rrd
+
+        save_rrd(results, args.rrd, track=results.track)
+    if args.spawn or args.connect:
+        from frenet.rerun_bridge import stream_results
+
+        stream_results(results, spawn=args.spawn, connect=args.connect, track=results.track)
+    if args.plots or args.report:
+        _write_figures(args, results)
+    if not args.quiet:
+        print_summary(results, sys.stdout)
+        print_sections(results, sys.stdout)
+        print_hunting(results, sys.stdout)
+    return EXIT_OK
+
+
+def _write_figures(args: argparse.Namespace, results: Any) -> None:
+    from frenet.plots import figures, write_plots
+    from frenet.report import write_report
+
+    built = figures(results, track=results.track)  # shared by the PNGs and the report
+    if args.plots:
+        args.plots.mkdir(parents=True, exist_ok=True)
+        write_plots(results, args.plots, track=results.track, built=built)
+    if args.report:
+        write_report(
+            results,
+            args.report,
+            track=results.track,
+            title=f"Frenet analysis of {Path(args.input).name}",
+            figures=built,
+        )
+
+
+def _run_compare(args: argparse.Namespace) -> int:
+    _check_plots_dir(args.plots, "--plots")
+    from frenet.plots import write_compare_plots
+
+    first = analyze_input(args, args.first)
+    second = analyze_input(args, args.second)
+    labels = (Path(args.first).stem, Path(args.second).stem)
+    args.plots.mkdir(parents=True, exist_ok=True)
+    written = write_compare_plots(first, second, args.plots, labels=labels, track=first.track)
+    if not args.quiet:
+        for path in written:
+            print(path)
+    return EXIT_OK
+
+
+def add_analyze(verbs: Any) -> None:
+    """Add the ``analyze`` verb to the sub-parsers ``verbs``."""
+    analyze = verbs.add_parser(
+        "analyze",
+        help="Frenet quantities and forces of recorded trajectories",
+        description="Compute tangent, normal, curvature, Frenet angles, centrifugal force and "
+        "the motion-plane gravity balance of each body in INPUT.",
+        epilog="examples:\n"
+        "  frenet analyze sample_data/wheelset_ros2.mcap\n"
+        "  frenet analyze sample_data/wheelset_hunting.csv --track seed-300m --mass 1568\n"
+        "  frenet analyze log.mcap --topic /tf:odom->base_link --mass 1568 --out results.parquet\n"
+        "  frenet analyze run.mcap --rrd run.rrd --plots figures/ --report report.html\n"
+        "  frenet analyze 'sim:wheelset?speed=15' --klingel 0.457,0.75,0.05",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    analyze.add_argument(
+        "input",
+        metavar="INPUT",
+        help="recorded positions: CSV, MCAP, ROS 1 .bag, ROS 2 bag directory or .db3, "
+        "or a simulator run such as sim:wheelset?speed=15",
+    )
+    add_input_options(analyze)
+    analyze.add_argument(
+        "--out", type=Path, metavar="FILE", help="write per-sample results (.csv or .parquet)"
+    )
+    analyze.add_argument(
+        "--summary", type=Path, metavar="FILE.json", help="write the summary as JSON"
+    )
+    analyze.add_argument("--rrd", type=Path, metavar="FILE.rrd", help="save a Rerun recording")
+    analyze.add_argument("--spawn", action="store_true", help="stream to a new Rerun viewer")
+    analyze.add_argument("--connect", metavar="URL", help="stream to a running Rerun viewer")
+    analyze.add_argument("--plots", type=Path, metavar="DIR", help="write the figures as PNG")
+    analyze.add_argument(
+        "--report", type=Path, metavar="FILE.html", help="write a self-contained HTML report"
+    )
+    analyze.add_argument("-q", "--quiet", action="store_true", help="do not print the summary")
+    analyze.set_defaults(run=_run_analyze)
+
+
+def add_compare(verbs: Any) -> None:
+    """Add the ``compare`` verb to the sub-parsers ``verbs``."""
+    compare = verbs.add_parser(
+        "compare",
+        help="overlay the figures of two analyses",
+        description="Analyse A and B the same way and write overlay figures, per section.",
+        epilog="example:\n  frenet compare sim:three-piece sim:y25 --plots comparison/",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    compare.add_argument("first", metavar="A", help="first recording (or sim:...)")
+    compare.add_argument("second", metavar="B", help="second recording (or sim:...)")
+    add_input_options(compare)
+    compare.add_argument("--plots", type=Path, metavar="DIR", required=True, help="output folder")
+    compare.add_argument("-q", "--quiet", action="store_true", help="do not list the files")
+    compare.set_defaults(run=_run_compare)

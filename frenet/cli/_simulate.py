@@ -1,0 +1,81 @@
+"""The ``simulate`` verb: run a preset of the built-in simulator and write its motion."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from frenet.cli._common import EXIT_OK
+
+__all__ = ["add_simulate"]
+
+
+def _run_simulate(args: argparse.Namespace) -> int:
+    from frenet.sim.command import run_simulate, summary_lines, write_params
+
+    if args.write_params:
+        written = write_params(args.preset, args.write_params)
+        if not args.quiet:
+            print(f"wrote the {args.preset} parameters to {written}")
+        return EXIT_OK
+    recording = run_simulate(
+        args.preset,
+        track=args.track,
+        speed=args.speed,
+        rate_hz=args.rate,
+        sets=args.set,
+        params=args.params,
+        out=args.out,
+        spawn=args.spawn,
+        connect=args.connect,
+    )
+    if not args.quiet:
+        print("\n".join(summary_lines(recording)))
+        if args.out:
+            print(f"wrote {args.out}")
+    return EXIT_OK
+
+
+def add_simulate(verbs: Any) -> None:
+    """Add the ``simulate`` verb to the sub-parsers ``verbs``."""
+    simulate = verbs.add_parser(
+        "simulate",
+        help="run the built-in simulator (wheelset, three-piece, y25)",
+        description="Simulate a preset on a track and write the motion of every body. "
+        "Example: frenet simulate three-piece --speed 17.4 -o run.mcap; then "
+        "frenet analyze run.mcap needs no further options.",
+    )
+    simulate.add_argument(
+        "preset", metavar="PRESET", help="wheelset, wheelset-p1, cone, three-piece or y25"
+    )
+    simulate.add_argument("--track", metavar="NAME|FILE", help="track (default seed-300m)")
+    simulate.add_argument("--speed", type=float, metavar="MPS", help="forward speed in m/s")
+    simulate.add_argument(
+        "--rate", type=float, metavar="HZ", help="recording rate (default 200 Hz)"
+    )
+    simulate.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a parameter (repeatable), e.g. --set mass_kg=1500",
+    )
+    simulate.add_argument("--params", type=Path, metavar="FILE", help="YAML/JSON parameter file")
+    simulate.add_argument(
+        "--write-params",
+        type=Path,
+        metavar="FILE",
+        help="write the preset's parameters (units, sources) to FILE and stop",
+    )
+    simulate.add_argument(
+        "-o",
+        "--out",
+        type=Path,
+        metavar="OUT",
+        help="OUT.mcap, OUT.csv, OUT.bag or a ROS 2 bag DIR",
+    )
+    simulate.add_argument("--spawn", action="store_true", help="stream to a new Rerun viewer")
+    simulate.add_argument("--connect", metavar="URL", help="stream to a running Rerun viewer")
+    simulate.add_argument("-q", "--quiet", action="store_true", help="print nothing")
+    simulate.set_defaults(run=_run_simulate)

@@ -1,0 +1,74 @@
+"""The ``track`` verb: print a track's sections and export its geometry table."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from frenet.cli._common import EXIT_OK, check_output
+from frenet.errors import UsageError
+
+__all__ = ["add_track"]
+
+
+def _run_track(args: argparse.Namespace) -> int:
+    import numpy as np
+    import pandas as pd
+
+    from frenet.fileio import TABLE_SUFFIXES, write_table
+    from frenet.track import get_track
+
+    if not (args.step > 0):
+        raise UsageError(f"--step must be a positive number of metres, got {args.step!r}")
+    check_output(args.out, "--out", TABLE_SUFFIXES)
+    track = get_track(args.track)
+    s = np.append(np.arange(0.0, track.length, args.step), track.length)
+    state = track.evaluate(s)
+    table = pd.DataFrame(
+        {
+            "s_m": state.s_m,
+            "x_m": state.position[:, 0],
+            "y_m": state.position[:, 1],
+            "z_m": state.position[:, 2],
+            "heading_rad": state.heading_rad,
+            "curvature_1pm": state.curvature_1pm,
+            "superelevation_m": state.superelevation_m,
+            "bank_rad": state.bank_rad,
+            "section": np.asarray(state.section_labels)[state.section],
+        }
+    )
+    if args.out:
+        write_table(table, args.out)
+    if not args.quiet:
+        starts = [*track.section_starts_m, track.length]
+        print(f"{track.name}: {track.length:.3f} m, gauge {track.gauge_m:.3f} m")
+        print(f"  {'section':<12} {'from m':>9} {'to m':>9} {'end radius m':>13} {'end h mm':>9}")
+        for label, start, end in zip(track.section_labels, starts[:-1], starts[1:], strict=True):
+            final = track.evaluate(np.array([end if end < track.length else track.length]))
+            kappa = float(final.curvature_1pm[0])
+            radius = "inf" if kappa == 0 else f"{1 / kappa:+.1f}"
+            print(
+                f"  {label:<12} {start:9.3f} {end:9.3f} {radius:>13} "
+                f"{float(final.superelevation_m[0]) * 1e3:9.1f}"
+            )
+    return EXIT_OK
+
+
+def add_track(verbs: Any) -> None:
+    """Add the ``track`` verb to the sub-parsers ``verbs``."""
+    track = verbs.add_parser(
+        "track",
+        help="print and export a track's geometry",
+        description="Print a track's sections and export its geometry table.",
+        epilog="examples:\n  frenet track seed-300m\n"
+        "  frenet track my_track.yaml --out track.csv --step 0.5",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    track.add_argument("track", metavar="NAME|FILE", help="a preset (seed-300m) or a track file")
+    track.add_argument(
+        "--out", type=Path, metavar="FILE", help="write the table (.csv or .parquet)"
+    )
+    track.add_argument("--step", type=float, default=1.0, help="table spacing in m (default 1)")
+    track.add_argument("-q", "--quiet", action="store_true", help="do not print the sections")
+    track.set_defaults(run=_run_track)
