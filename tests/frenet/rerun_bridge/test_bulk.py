@@ -1,4 +1,4 @@
-"""Rerun bridge: recordings written to .rrd files and read back with the SDK's reader."""
+"""Rerun bridge bulk logging: .rrd files read back with the SDK's reader, and gRPC streams."""
 
 from __future__ import annotations
 
@@ -8,11 +8,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pyarrow as pa
 import pytest
 import rerun as rr
 from inspection_data import seed_results
 from rerun.chunk import RrdReader
+from rrd_chunks import column, read_chunks, rows, scalars
 
 from frenet.errors import UsageError
 from frenet.rerun_bridge import (
@@ -20,48 +20,9 @@ from frenet.rerun_bridge import (
     TIME_TIMELINE,
     LiveLogger,
     RerunOptions,
-    Throttle,
-    envelope_indices,
     save_rrd,
     stream_results,
 )
-from frenet.track import get_track
-
-BODIES = ("wheelset_front", "wheelset_rear")
-
-
-@pytest.fixture(scope="module")
-def results() -> Any:
-    return seed_results(BODIES, flange=True)
-
-
-@pytest.fixture(scope="module")
-def track() -> Any:
-    return get_track("seed-300m")
-
-
-def read_chunks(path: Path) -> dict[str, list[pa.RecordBatch]]:
-    """Entity path → record batches of its temporal chunks (static ones under 'static:')."""
-    chunks: dict[str, list[pa.RecordBatch]] = {}
-    for chunk in RrdReader(path).stream():
-        key = ("static:" if chunk.is_static else "") + chunk.entity_path
-        chunks.setdefault(key, []).append(chunk.to_record_batch())
-    return chunks
-
-
-def column(batches: list[pa.RecordBatch], name: str) -> list[Any]:
-    values: list[Any] = []
-    for batch in batches:
-        values += batch.column(name).to_pylist()
-    return values
-
-
-def rows(batches: list[pa.RecordBatch]) -> int:
-    return sum(batch.num_rows for batch in batches)
-
-
-def scalars(batches: list[pa.RecordBatch]) -> np.ndarray:
-    return np.array([np.nan if v is None else v[0] for v in column(batches, "Scalars:scalars")])
 
 
 def test_saved_recording_has_layout_rows_and_values(
@@ -207,103 +168,9 @@ def test_without_track_or_mass_logs_what_exists(tmp_path: Path) -> None:
     np.testing.assert_array_equal(distance, np.round(results.frames["solo"]["s_m"] * 1e3))
 
 
-def test_envelope_keeps_extremes_and_bounds_rows() -> None:
-    values = np.sin(np.linspace(0, 40 * np.pi, 100_001))
-    values[12_345] = 7.0  # a spike
-    values[50_000:50_010] = np.nan
-    picked = envelope_indices(values, 1000)
-    assert len(picked) <= 1000
-    assert np.all(np.diff(picked) > 0)
-    assert 12_345 in picked
-    assert values[picked].max() == 7.0
-    assert np.nanmin(values[picked]) == pytest.approx(-1.0, abs=1e-6)
-    np.testing.assert_array_equal(envelope_indices(values[:500], 1000), np.arange(500))
-    np.testing.assert_array_equal(envelope_indices(values, None), np.arange(len(values)))
-    assert len(envelope_indices(np.full(1000, np.nan), 10)) == 5  # first sample of each bucket
-
-
-def test_options_are_checked() -> None:
-    with pytest.raises(UsageError, match="max_series_rows"):
-        RerunOptions(max_series_rows=1)
-    with pytest.raises(UsageError, match="frame_arrow_m"):
-        RerunOptions(frame_arrow_m=0.0)
-
-
 def test_save_into_missing_directory_is_a_usage_error(tmp_path: Path, results: Any) -> None:
     with pytest.raises(UsageError, match="does not exist"):
         save_rrd(results, tmp_path / "missing" / "run.rrd", progress=False)
-
-
-class FakeClock:
-    def __init__(self) -> None:
-        self.now = 0.0
-
-    def __call__(self) -> float:
-        return self.now
-
-
-def test_throttle_caps_the_rate() -> None:
-    clock = FakeClock()
-    throttle = Throttle(max_rate_hz=10.0, max_overhead=0.5, clock=clock)
-    granted = 0
-    for _ in range(1000):  # 1 s of wall time in 1 ms steps
-        granted += throttle.due()
-        clock.now += 1e-3
-    assert granted == 10
-    assert throttle.granted == 10
-    assert throttle.refused == 990
-
-
-def test_throttle_keeps_logging_within_its_share_of_wall_time() -> None:
-    clock = FakeClock()
-    throttle = Throttle(max_rate_hz=1000.0, max_overhead=0.1, clock=clock)
-    for _ in range(10_000):
-        clock.now += 1e-3  # one simulation step
-        if throttle.due():
-            with throttle.timing():
-                clock.now += 5e-3  # an expensive log
-    elapsed = clock.now
-    # Spent at most the share plus one log's cost; without the budget it would be 5/6.
-    assert throttle.spent_s <= 0.1 * elapsed + 5e-3
-    assert throttle.spent_s >= 0.09 * elapsed
-    with pytest.raises(UsageError):
-        Throttle(max_overhead=1.5)
-
-
-def test_live_logger_to_file_logs_throttled_samples(tmp_path: Path, track: Any) -> None:
-    clock = FakeClock()
-    path = tmp_path / "live.rrd"
-    throttle = Throttle(max_rate_hz=20.0, max_overhead=0.9, clock=clock)
-    with LiveLogger.open(path=path, throttle=throttle, track=track) as live:
-        logged = []
-        for step in range(200):
-            t = step * 0.01
-            clock.now = t
-            position = (17.4 * t, 0.001 * step, 0.0)
-            series = {"wheelset": {"flange_force_left_N": float(step)}}
-            if live.log(t, {"wheelset": position}, series, force=step == 199):
-                logged.append(step)
-    assert 35 <= len(logged) <= 45  # 2 s at 20 Hz, plus the forced last sample
-    assert logged[-1] == 199
-    chunks = read_chunks(path)
-    positions = column(chunks["/world/bodies/wheelset/position"], "Points3D:positions")
-    assert len(positions) == len(logged)
-    np.testing.assert_allclose(positions[-1][0], (17.4 * 1.99, 0.199, 0.0))
-    forces = scalars(chunks["/series/wheelset/flange_force_left_N"])
-    np.testing.assert_array_equal(forces, np.array(logged, dtype=float))
-    assert "static:/world/track/centreline" in chunks
-    assert len(RrdReader(path).blueprints()) == 1
-
-
-def test_live_logger_closed_and_target_errors(tmp_path: Path) -> None:
-    with pytest.raises(UsageError, match="exactly one"):
-        LiveLogger.open(path=tmp_path / "a.rrd", connect="rerun+http://127.0.0.1:1/proxy")
-    with pytest.raises(UsageError, match="does not exist"):
-        LiveLogger.open(path=tmp_path / "missing" / "a.rrd")
-    live = LiveLogger.open(path=tmp_path / "b.rrd")
-    live.close()
-    with pytest.raises(UsageError, match="closed"):
-        live.log(0.0, {"a": (0.0, 0.0, 0.0)}, force=True)
 
 
 def free_port() -> int:
