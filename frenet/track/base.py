@@ -1,4 +1,4 @@
-"""What every track model provides: the :class:`TrackModel` protocol and :class:`TrackState`.
+"""What every track model provides: :class:`TrackModel`, :class:`TrackState`, :class:`Projection`.
 
 Designed tracks (:class:`frenet.track.Track`) and measured centrelines
 (:class:`frenet.track.MeasuredTrack`) share this interface, so projection and the
@@ -21,21 +21,19 @@ slightly down and φ_t > 0.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Protocol
+from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from frenet.errors import DataError
 
-if TYPE_CHECKING:
-    from frenet.track.projection import Projection
-
 __all__ = [
     "CHUNK_ROWS",
     "DEFAULT_GAUGE_M",
     "FloatArray",
     "IntArray",
+    "Projection",
     "TrackModel",
     "TrackState",
     "canted_frame",
@@ -96,6 +94,25 @@ class TrackState:
     def label(self) -> NDArray[np.str_]:
         """Section label of every row, such as ``"2:curve"``, (N,) str."""
         return np.asarray(self.section_labels)[self.section]
+
+
+@dataclass(frozen=True, eq=False)
+class Projection:
+    """Track coordinates of N points (:func:`frenet.track.project`).
+
+    Attributes:
+        s_track_m: Chainage of the foot point in m, (N,); NaN beyond the track ends.
+        lateral_offset_m: Offset along L in m, (N,) (positive to the left).
+        vertical_offset_m: Offset along U in m, (N,) (positive up from the track plane).
+        section: Section index, (N,) int; -1 beyond the track ends.
+        inside: True where the foot point lies on the track, (N,) bool.
+    """
+
+    s_track_m: FloatArray
+    lateral_offset_m: FloatArray
+    vertical_offset_m: FloatArray
+    section: IntArray
+    inside: NDArray[np.bool_]
 
 
 class TrackModel(Protocol):

@@ -44,18 +44,16 @@ Sections are documented in :mod:`frenet.track.sections`, the pivot in
 from __future__ import annotations
 
 import json
-import math
 import os
-from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 from frenet.errors import DataError, UsageError
 from frenet.fileio import atomic_path, write_json
-from frenet.track.base import DEFAULT_GAUGE_M, TrackModel
-from frenet.track.geometry import Track, track_problem
+from frenet.track.base import TrackModel
+from frenet.track.document import FORMAT, VERSION, read_header
+from frenet.track.geometry import Track
 from frenet.track.measured import MeasuredTrack
-from frenet.track.sections import Section
 
 __all__ = [
     "FORMAT",
@@ -68,32 +66,14 @@ __all__ = [
     "track_to_json",
 ]
 
-FORMAT = "frenet-track"
-VERSION = 1
 #: Suffixes :func:`load_track` reads.
 TRACK_SUFFIXES = (".yaml", ".yml", ".json", ".csv")
-
-_COMMON_FIELDS = ("format", "version", "name", "gauge_m")
-_DESIGN_FIELDS = (*_COMMON_FIELDS, "pivot", "start", "sections")
-_MEASURED_FIELDS = (*_COMMON_FIELDS, "smoothing_wavelength_m", "centreline")
-_START_FIELDS = ("x_m", "y_m", "z_m", "heading_rad")
-_CENTRELINE_FIELDS = ("s_m", "x_m", "y_m", "z_m", "cant_m")
-
-
-def _number(value: Any, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise DataError(f"{where}: must be a finite number, got {value!r}")
-    return float(value)
-
-
-def _check_fields(data: Mapping[str, Any], allowed: tuple[str, ...], where: str) -> None:
-    unknown = sorted(str(key) for key in data if key not in allowed)
-    if unknown:
-        raise DataError(f"{where}{unknown[0]}: unknown field; fields are {', '.join(allowed)}")
 
 
 def track_from_dict(data: Any, *, source: str = "track", default_name: str = "track") -> TrackModel:
     """Build a designed or measured track from a track-file mapping (schema above).
+
+    The document's kind chooses :meth:`Track.from_dict` or :meth:`MeasuredTrack.from_dict`.
 
     Args:
         data: The parsed document.
@@ -103,100 +83,9 @@ def track_from_dict(data: Any, *, source: str = "track", default_name: str = "tr
     Raises:
         DataError: ``"<source>: <field path>: <problem>"`` for the first bad field.
     """
-    if not isinstance(data, Mapping):
-        raise DataError(f"{source}: a track file must hold a mapping, got {type(data).__name__}")
-    if data.get("format") != FORMAT:
-        raise DataError(f"{source}: format: must be {FORMAT!r}, got {data.get('format')!r}")
-    if data.get("version") != VERSION or isinstance(data.get("version"), bool):
-        raise DataError(
-            f"{source}: version: unsupported {data.get('version')!r}; this reader knows {VERSION}"
-        )
-    name = data.get("name", default_name)
-    if not isinstance(name, str) or not name:
-        raise DataError(f"{source}: name: must be a non-empty string, got {name!r}")
-    gauge = _number(data.get("gauge_m", DEFAULT_GAUGE_M), f"{source}: gauge_m")
-    if gauge <= 0:
-        raise DataError(f"{source}: gauge_m: must be > 0, got {gauge!r}")
-    has_sections, has_centreline = "sections" in data, "centreline" in data
-    if has_sections == has_centreline:
-        raise DataError(
-            f"{source}: sections: give either sections (designed track) or centreline "
-            "(measured track)"
-        )
-    if has_centreline:
-        return _measured_from_dict(data, source, name, gauge)
-    return _design_from_dict(data, source, name, gauge)
-
-
-def _design_from_dict(data: Mapping[str, Any], source: str, name: str, gauge: float) -> Track:
-    _check_fields(data, _DESIGN_FIELDS, f"{source}: ")
-    raw_sections = data["sections"]
-    if not isinstance(raw_sections, list):
-        raise DataError(f"{source}: sections: must be a list, got {type(raw_sections).__name__}")
-    sections = [
-        Section.from_dict(item, where=f"{source}: sections[{index}]")
-        for index, item in enumerate(raw_sections)
-    ]
-    pivot = data.get("pivot", "low-rail")
-    problem = track_problem(sections, gauge, pivot)
-    if problem is not None:
-        raise DataError(f"{source}: {problem[0]}: {problem[1]}")
-    start = data.get("start", {})
-    if not isinstance(start, Mapping):
-        raise DataError(f"{source}: start: must be a mapping, got {type(start).__name__}")
-    _check_fields(start, _START_FIELDS, f"{source}: start.")
-    x, y, z, heading = (
-        _number(start.get(key, 0.0), f"{source}: start.{key}") for key in _START_FIELDS
-    )
-    return Track(
-        sections,
-        gauge_m=gauge,
-        pivot=pivot,
-        start_position_m=(x, y, z),
-        start_heading_rad=heading,
-        name=name,
-    )
-
-
-def _measured_from_dict(
-    data: Mapping[str, Any], source: str, name: str, gauge: float
-) -> MeasuredTrack:
-    _check_fields(data, _MEASURED_FIELDS, f"{source}: ")
-    centreline = data["centreline"]
-    if not isinstance(centreline, Mapping):
-        raise DataError(f"{source}: centreline: must be a mapping, got {type(centreline).__name__}")
-    _check_fields(centreline, _CENTRELINE_FIELDS, f"{source}: centreline.")
-    columns: dict[str, list[float]] = {}
-    for key in ("x_m", "y_m", "z_m", "s_m", "cant_m"):
-        if key not in centreline:
-            if key in ("x_m", "y_m", "z_m"):
-                raise DataError(f"{source}: centreline.{key}: required")
-            continue
-        values = centreline[key]
-        if not isinstance(values, list):
-            raise DataError(f"{source}: centreline.{key}: must be a list of numbers")
-        columns[key] = [
-            _number(value, f"{source}: centreline.{key}[{i}]") for i, value in enumerate(values)
-        ]
-        if len(columns[key]) != len(columns.get("x_m", columns[key])):
-            raise DataError(
-                f"{source}: centreline.{key}: has {len(columns[key])} values, "
-                f"x_m has {len(columns['x_m'])}"
-            )
-    smoothing = data.get("smoothing_wavelength_m")
-    if smoothing is not None:
-        smoothing = _number(smoothing, f"{source}: smoothing_wavelength_m")
-    try:
-        return MeasuredTrack(
-            list(zip(columns["x_m"], columns["y_m"], columns["z_m"], strict=True)),
-            columns.get("s_m"),
-            columns.get("cant_m"),
-            gauge_m=gauge,
-            smoothing_wavelength_m=smoothing,
-            name=name,
-        )
-    except DataError as error:
-        raise DataError(f"{source}: centreline: {error}") from None
+    if read_header(data, source, default_name).measured:
+        return MeasuredTrack.from_dict(data, source=source, default_name=default_name)
+    return Track.from_dict(data, source=source, default_name=default_name)
 
 
 def load_track(path: str | os.PathLike[str]) -> TrackModel:

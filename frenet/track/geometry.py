@@ -26,7 +26,7 @@ the horizontal curvature is continuous wherever the design has spirals.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any, Literal
 
 import numpy as np
@@ -37,13 +37,15 @@ from frenet.track.base import (
     DEFAULT_GAUGE_M,
     FloatArray,
     IntArray,
+    Projection,
     TrackState,
     canted_frame,
     check_chainage,
     section_index,
     section_label,
 )
-from frenet.track.projection import DEFAULT_MAX_OFFSET_M, Projection, project
+from frenet.track.document import COMMON_FIELDS, check_fields, finite_number, read_header
+from frenet.track.projection import DEFAULT_MAX_OFFSET_M, project
 from frenet.track.sections import Section
 
 __all__ = ["PIVOTS", "Pivot", "Track", "track_problem"]
@@ -57,6 +59,10 @@ _PIECE_HEADING_RAD = 0.05
 _GAUSS_NODES, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(4)
 _GAUSS_NODES = 0.5 * (_GAUSS_NODES + 1.0)  # on [0, 1]
 _GAUSS_WEIGHTS = 0.5 * _GAUSS_WEIGHTS
+
+#: Fields of a designed-track document and of its ``start``.
+_FIELDS = (*COMMON_FIELDS, "pivot", "start", "sections")
+_START_FIELDS = ("x_m", "y_m", "z_m", "heading_rad")
 
 
 def _plan_displacement(
@@ -358,22 +364,49 @@ class Track:
         }
 
     @classmethod
-    def from_dict(cls, data: Any, *, source: str = "track") -> Track:
+    def from_dict(cls, data: Any, *, source: str = "track", default_name: str = "track") -> Track:
         """Build a designed track from a track-file mapping.
 
         Args:
             data: The mapping (schema in :mod:`frenet.track.files`).
             source: Name used in messages, e.g. the file name.
+            default_name: Track name when the mapping has none.
 
         Raises:
             DataError: ``"<source>: <field path>: <problem>"`` for the first bad field.
         """
-        from frenet.track.files import track_from_dict
-
-        track = track_from_dict(data, source=source)
-        if not isinstance(track, Track):
+        header = read_header(data, source, default_name)
+        if header.measured:
             raise DataError(f"{source}: sections: required for a designed track")
-        return track
+        check_fields(data, _FIELDS, f"{source}: ")
+        raw_sections = data["sections"]
+        if not isinstance(raw_sections, list):
+            raise DataError(
+                f"{source}: sections: must be a list, got {type(raw_sections).__name__}"
+            )
+        sections = [
+            Section.from_dict(item, where=f"{source}: sections[{index}]")
+            for index, item in enumerate(raw_sections)
+        ]
+        pivot = data.get("pivot", "low-rail")
+        problem = track_problem(sections, header.gauge_m, pivot)
+        if problem is not None:
+            raise DataError(f"{source}: {problem[0]}: {problem[1]}")
+        start = data.get("start", {})
+        if not isinstance(start, Mapping):
+            raise DataError(f"{source}: start: must be a mapping, got {type(start).__name__}")
+        check_fields(start, _START_FIELDS, f"{source}: start.")
+        x, y, z, heading = (
+            finite_number(start.get(key, 0.0), f"{source}: start.{key}") for key in _START_FIELDS
+        )
+        return cls(
+            sections,
+            gauge_m=header.gauge_m,
+            pivot=pivot,
+            start_position_m=(x, y, z),
+            start_heading_rad=heading,
+            name=header.name,
+        )
 
     def __repr__(self) -> str:
         return (

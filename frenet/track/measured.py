@@ -29,6 +29,7 @@ from __future__ import annotations
 import csv
 import math
 import os
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -36,8 +37,16 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from frenet.errors import DataError
-from frenet.track.base import DEFAULT_GAUGE_M, FloatArray, TrackState, canted_frame, check_chainage
-from frenet.track.projection import DEFAULT_MAX_OFFSET_M, Projection, project
+from frenet.track.base import (
+    DEFAULT_GAUGE_M,
+    FloatArray,
+    Projection,
+    TrackState,
+    canted_frame,
+    check_chainage,
+)
+from frenet.track.document import COMMON_FIELDS, check_fields, finite_number, read_header
+from frenet.track.projection import DEFAULT_MAX_OFFSET_M, project
 
 __all__ = ["MeasuredTrack", "read_centreline_csv"]
 
@@ -50,6 +59,9 @@ _COLUMN_NAMES: dict[str, tuple[str, ...]] = {
     "cant": ("cant", "cant_m", "superelevation_m"),
 }
 _LABELS = ("0:measured",)
+#: Fields of a measured-track document and of its ``centreline``.
+_FIELDS = (*COMMON_FIELDS, "smoothing_wavelength_m", "centreline")
+_CENTRELINE_FIELDS = ("s_m", "x_m", "y_m", "z_m", "cant_m")
 
 
 def _smoothing_spline(s: FloatArray, values: FloatArray, lam: float | None) -> Any:
@@ -288,22 +300,61 @@ class MeasuredTrack:
         }
 
     @classmethod
-    def from_dict(cls, data: Any, *, source: str = "track") -> MeasuredTrack:
+    def from_dict(
+        cls, data: Any, *, source: str = "track", default_name: str = "track"
+    ) -> MeasuredTrack:
         """Build a measured track from a track-file mapping (schema in :mod:`frenet.track.files`).
 
         Args:
             data: The decoded track document.
             source: Name that starts error messages, e.g. the file name.
+            default_name: Track name when the document has none.
 
         Raises:
             DataError: ``"<source>: <field path>: <problem>"`` for the first bad field.
         """
-        from frenet.track.files import track_from_dict
-
-        track = track_from_dict(data, source=source)
-        if not isinstance(track, MeasuredTrack):
+        header = read_header(data, source, default_name)
+        if not header.measured:
             raise DataError(f"{source}: centreline: required for a measured track")
-        return track
+        check_fields(data, _FIELDS, f"{source}: ")
+        centreline = data["centreline"]
+        if not isinstance(centreline, Mapping):
+            raise DataError(
+                f"{source}: centreline: must be a mapping, got {type(centreline).__name__}"
+            )
+        check_fields(centreline, _CENTRELINE_FIELDS, f"{source}: centreline.")
+        columns: dict[str, list[float]] = {}
+        for key in ("x_m", "y_m", "z_m", "s_m", "cant_m"):
+            if key not in centreline:
+                if key in ("x_m", "y_m", "z_m"):
+                    raise DataError(f"{source}: centreline.{key}: required")
+                continue
+            values = centreline[key]
+            if not isinstance(values, list):
+                raise DataError(f"{source}: centreline.{key}: must be a list of numbers")
+            columns[key] = [
+                finite_number(value, f"{source}: centreline.{key}[{i}]")
+                for i, value in enumerate(values)
+            ]
+            if len(columns[key]) != len(columns.get("x_m", columns[key])):
+                raise DataError(
+                    f"{source}: centreline.{key}: has {len(columns[key])} values, "
+                    f"x_m has {len(columns['x_m'])}"
+                )
+        smoothing = data.get("smoothing_wavelength_m")
+        if smoothing is not None:
+            smoothing = finite_number(smoothing, f"{source}: smoothing_wavelength_m")
+        try:
+            return cls(
+                list(zip(columns["x_m"], columns["y_m"], columns["z_m"], strict=True)),
+                columns.get("s_m"),
+                columns.get("cant_m"),
+                gauge_m=header.gauge_m,
+                smoothing_wavelength_m=smoothing,
+                name=header.name,
+            )
+        except DataError as error:
+            raise DataError(f"{source}: centreline: {error}") from None
 
     def __repr__(self) -> str:
         return f"MeasuredTrack({self._name!r}, {len(self._samples_s)} samples, {self._length:g} m)"

@@ -36,7 +36,14 @@ from numpy.typing import ArrayLike, NDArray
 
 from frenet.errors import DataError, DataWarning
 from frenet.geometry import rowdot
-from frenet.track.base import FloatArray, IntArray, TrackModel, chunked, section_index
+from frenet.track.base import (
+    FloatArray,
+    IntArray,
+    Projection,
+    TrackModel,
+    chunked,
+    section_index,
+)
 
 __all__ = ["DEFAULT_MAX_OFFSET_M", "Projection", "project"]
 
@@ -50,25 +57,6 @@ _MODEL_ITERATIONS = 2
 _EXACT_ITERATIONS = 4
 _CONVERGED_M = 1e-4  # offsets then err by ≲ step·|offset|·|dL/ds| < 1e-6 m
 _END_TOLERANCE_M = 1e-6
-
-
-@dataclass(frozen=True, eq=False)
-class Projection:
-    """Track coordinates of N points.
-
-    Attributes:
-        s_track_m: Chainage of the foot point in m, (N,); NaN beyond the track ends.
-        lateral_offset_m: Offset along L in m, (N,) (positive to the left).
-        vertical_offset_m: Offset along U in m, (N,) (positive up from the track plane).
-        section: Section index, (N,) int; -1 beyond the track ends.
-        inside: True where the foot point lies on the track, (N,) bool.
-    """
-
-    s_track_m: FloatArray
-    lateral_offset_m: FloatArray
-    vertical_offset_m: FloatArray
-    section: IntArray
-    inside: NDArray[np.bool_]
 
 
 @dataclass(frozen=True, eq=False)

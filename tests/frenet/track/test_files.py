@@ -108,6 +108,21 @@ def test_measured_track_round_trip(tmp_path: Path, seed: Track) -> None:
         _same_geometry(loaded, measured)
 
 
+def test_class_constructors_read_their_own_kind(designed: Track) -> None:
+    measured = MeasuredTrack(np.column_stack([np.arange(6.0), np.zeros(6), np.zeros(6)]))
+    again = Track.from_dict(designed.to_dict(), source="yard.json")
+    assert again.to_dict() == designed.to_dict()
+    assert MeasuredTrack.from_dict(measured.to_dict()).to_dict() == measured.to_dict()
+    unnamed = {key: value for key, value in designed.to_dict().items() if key != "name"}
+    assert Track.from_dict(unnamed, default_name="stem").name == "stem"
+    with pytest.raises(DataError, match=r"^yard\.json: sections: required for a designed"):
+        Track.from_dict(measured.to_dict(), source="yard.json")
+    with pytest.raises(DataError, match=r"^yard\.json: centreline: required for a measured"):
+        MeasuredTrack.from_dict(designed.to_dict(), source="yard.json")
+    with pytest.raises(DataError, match=r"^track: format: must be 'frenet-track'"):
+        Track.from_dict({"format": "other"})
+
+
 def test_minimal_file_takes_defaults_and_the_file_stem(tmp_path: Path) -> None:
     path = tmp_path / "loop.yaml"
     path.write_text(
