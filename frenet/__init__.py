@@ -2,9 +2,12 @@
 
 Typical use::
 
-    import frenet, ingest
-    results = frenet.analyze(ingest.load("log.csv"), mass={"wheelset": 1568.0})
+    import frenet
+    results = frenet.analyze("log.mcap", mass={"wheelset": 1568.0})
     results.frames["wheelset"][["time_s", "curvature_1pm", "phi_rad"]]
+
+``frenet.analyze`` takes a file path, a :class:`Recording` or a :class:`Trajectory`;
+``frenet.analyze_arrays(t, position, ...)`` takes plain arrays.
 
 Heavy optional parts (MCAP, ROS bags, Rerun, matplotlib) are imported only where
 they are used, so ``import frenet`` stays light.
@@ -18,7 +21,8 @@ from frenet.errors import DataError, DataWarning, FrenetError, UsageError
 from frenet.trajectory import Recording, Trajectory
 
 if TYPE_CHECKING:
-    from frenet.analysis import Results, analyze, analyze_arrays
+    from frenet.analysis import Results, analyze_arrays
+    from frenet.api import analyze
 
 __version__ = "0.1.0"
 
@@ -35,12 +39,17 @@ __all__ = [
     "analyze_arrays",
 ]
 
-_LAZY = {"analyze", "analyze_arrays", "Results"}
+#: Names imported on first use (module that holds them), so ``import frenet`` stays light.
+_LAZY = {"analyze": "frenet.api", "analyze_arrays": "frenet.analysis", "Results": "frenet.analysis"}
 
 
 def __getattr__(name: str) -> Any:
     if name in _LAZY:
-        from frenet import analysis
+        from importlib import import_module
 
-        return getattr(analysis, name)
+        return getattr(import_module(_LAZY[name]), name)
     raise AttributeError(f"module 'frenet' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

@@ -8,7 +8,10 @@ for other simulators that hold plain arrays. Both return :class:`Results`, whose
 
 from __future__ import annotations
 
+import difflib
+import inspect
 import math
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,7 +22,7 @@ import pandas as pd
 from numpy.typing import ArrayLike
 
 from frenet.differentiate import Derivatives, differentiate
-from frenet.errors import UsageError
+from frenet.errors import DataWarning, UsageError
 from frenet.forces import STANDARD_GRAVITY_MPS2, FrenetForces, frenet_forces
 from frenet.geometry import (
     DEFAULT_CURVATURE_FLOOR_MPS2,
@@ -29,7 +32,7 @@ from frenet.geometry import (
     SampleFlag,
     frenet_frame,
 )
-from frenet.trajectory import Recording, Trajectory
+from frenet.trajectory import FloatArray, Recording, Trajectory
 
 if TYPE_CHECKING:
     from frenet.summaries import Klingel
@@ -318,8 +321,17 @@ def _masses_for(recording: Recording, mass: float | Mapping[str, float] | None) 
                 f"mass given for unknown body {unknown[0]!r}; bodies are "
                 f"{', '.join(recording.names)}"
             )
-        return dict(mass)
-    return dict.fromkeys(recording.names, float(mass))
+        return {name: _mass_value(value, f"mass[{name!r}]") for name, value in mass.items()}
+    return dict.fromkeys(recording.names, _mass_value(mass, "mass"))
+
+
+def _mass_value(value: Any, what: str) -> float:
+    """Return ``value`` as a float of kg (positivity is checked by the trajectory)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise UsageError(
+            f"{what} must be a number of kg (or a mapping body name -> kg), got {value!r}"
+        )
+    return float(value)
 
 
 def noise_floors(options: AnalysisOptions, derivatives: Derivatives) -> dict[str, float]:
@@ -559,6 +571,7 @@ def analyze_arrays(
     acceleration: ArrayLike | None = None,
     name: str = "body",
     smoothing: str = "auto",
+    time_unit: str | None = None,
     **options: Any,
 ) -> Results:
     """Analyse one body given as plain arrays (for simulators calling the toolkit).
@@ -572,20 +585,78 @@ def analyze_arrays(
         name: Body name used in the results.
         smoothing: Differentiation method (``auto`` uses the given derivatives when both are
             present).
+        time_unit: Unit of ``t``: ``"s"``, ``"ms"``, ``"us"`` or ``"ns"``. When None, ``t``
+            is in seconds, except integer times with a median step of at least 1e5, which
+            are read as nanoseconds with a :class:`~frenet.errors.DataWarning`.
         **options: Further keyword options of :func:`analyze`.
 
     Returns:
         The results for this one body.
+
+    Raises:
+        TypeError: For a keyword that neither function takes.
     """
-    times = np.asarray(t, dtype=np.float64)
-    start = float(times[0]) if times.size else 0.0
+    unknown = sorted(set(options) - _ANALYZE_OPTIONS)
+    if unknown:
+        close = difflib.get_close_matches(unknown[0], [*_ANALYZE_OPTIONS, *_ARRAY_OPTIONS], n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        raise TypeError(f"analyze_arrays() got an unexpected keyword argument {unknown[0]!r}{hint}")
+    relative_s, start_ns = _times_in_seconds(t, time_unit)
     trajectory = Trajectory(
         name=name,
-        t=times - start,
+        t=relative_s,
         position=np.asarray(position, dtype=np.float64),
         velocity=None if velocity is None else np.asarray(velocity, dtype=np.float64),
         acceleration=None if acceleration is None else np.asarray(acceleration, dtype=np.float64),
-        mass=mass,
-        start_ns=round(start * 1e9),
+        mass=None if mass is None else _mass_value(mass, "mass"),
+        start_ns=start_ns,
     )
     return analyze(trajectory, smoothing=smoothing, **options)
+
+
+#: Keyword options analyze_arrays passes on to analyze, and its own.
+_ANALYZE_OPTIONS = frozenset(
+    name
+    for name, parameter in inspect.signature(analyze).parameters.items()
+    if parameter.kind is inspect.Parameter.KEYWORD_ONLY and name not in ("mass", "smoothing")
+)
+_ARRAY_OPTIONS = ("mass", "velocity", "acceleration", "name", "smoothing", "time_unit")
+#: Seconds per unit of ``time_unit``.
+TIME_UNITS_S = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}
+#: An integer time axis whose median step is at least this is read as nanoseconds when no
+#: unit is given: as seconds it would be a sample every 28 hours.
+_INTEGER_NS_MIN_STEP = 100_000
+
+
+def _times_in_seconds(t: ArrayLike, time_unit: str | None) -> tuple[FloatArray, int]:
+    """Return times relative to the first sample in s, (N,), and the first time in ns.
+
+    Integer times are kept exact: the offset is taken in integers before scaling.
+
+    Raises:
+        UsageError: If ``time_unit`` is unknown.
+    """
+    raw = np.asarray(t)
+    if time_unit is not None and time_unit not in TIME_UNITS_S:
+        raise UsageError(f"unknown time_unit {time_unit!r}; use one of {', '.join(TIME_UNITS_S)}")
+    integer = raw.dtype.kind in "iu" and raw.size > 0
+    if time_unit is None:
+        time_unit = "s"
+        if integer and raw.size > 1:
+            step = float(np.median(np.diff(raw.astype(np.float64))))
+            if step >= _INTEGER_NS_MIN_STEP:
+                time_unit = "ns"
+                warnings.warn(
+                    f"integer times with a median step of {step:.0f} read as nanoseconds; "
+                    "pass time_unit='s' (or 'ms', 'us') if they are not",
+                    DataWarning,
+                    stacklevel=3,
+                )
+    scale = TIME_UNITS_S[time_unit]
+    if integer:
+        first = int(raw[0])
+        relative = (raw.astype(np.int64) - np.int64(first)).astype(np.float64) * scale
+        return relative, round(first * scale * 1e9) if time_unit != "ns" else first
+    times = raw.astype(np.float64)
+    start = float(times[0]) if times.size else 0.0
+    return (times - start) * scale, round(start * scale * 1e9)

@@ -107,12 +107,9 @@ def write_table(frame: pd.DataFrame, path: str | os.PathLike[str]) -> None:
             f"use one of {', '.join(TABLE_SUFFIXES)}"
         )
     if suffix == ".parquet":
-        try:
-            import pyarrow  # noqa: F401
-        except ImportError:
-            raise UsageError(
-                f"{target}: writing Parquet needs pyarrow; install frenet-toolkit[all] for Parquet"
-            ) from None
+        from frenet.optional import require
+
+        require("parquet", where=str(target))
     with atomic_path(target) as temporary:
         if suffix == ".csv":
             # pandas' default float format is repr(): shortest string that round-trips.

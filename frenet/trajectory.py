@@ -67,7 +67,7 @@ def _frozen_array(
     return array
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Trajectory:
     """The recorded motion of one body (for example a wheelset's centre of mass).
 
@@ -139,6 +139,18 @@ class Trajectory:
     def __len__(self) -> int:
         return int(self.t.shape[0])
 
+    def __repr__(self) -> str:
+        recorded = [
+            name
+            for name in ("velocity", "acceleration", "orientation")
+            if getattr(self, name) is not None
+        ]
+        mass = "mass unknown" if self.mass is None else f"{self.mass:g} kg"
+        parts = [f"{len(self)} samples", f"{self.duration:.3f} s", mass, *recorded]
+        if self.frame_id:
+            parts.append(f"frame {self.frame_id!r}")
+        return f"Trajectory({self.name!r}: {', '.join(parts)})"
+
     @property
     def duration(self) -> float:
         """Time from the first to the last sample in seconds."""
@@ -181,7 +193,7 @@ def _rotate_quaternions(rotation: FloatArray, quaternions: FloatArray) -> FloatA
     return np.asarray(composed.as_quat(), dtype=np.float64)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Recording:
     """A set of named trajectories recorded together, with an optional track.
 
@@ -228,6 +240,14 @@ class Recording:
 
     def __len__(self) -> int:
         return len(self.bodies)
+
+    def __repr__(self) -> str:
+        parts = [f"{len(self)} {'body' if len(self) == 1 else 'bodies'}: {', '.join(self.bodies)}"]
+        if self.track is not None:
+            parts.append(f"track {getattr(self.track, 'name', type(self.track).__name__)!r}")
+        if "source" in self.metadata:
+            parts.append(f"source {str(self.metadata['source'])!r}")
+        return f"Recording({'; '.join(parts)})"
 
     def __getitem__(self, name: str) -> Trajectory:
         try:

@@ -484,6 +484,10 @@ def write_mcap_foxglove(
 
     if encoding not in ("protobuf", "json"):
         raise UsageError(f"unknown Foxglove encoding {encoding!r}; use 'protobuf' or 'json'")
+    if encoding == "protobuf":
+        from frenet.optional import require
+
+        require("foxglove", where=str(path))
     path = Path(path)
     streams = _plan(recording, message, topics, accel=False)
     stamp_lists = [_stamps(body) for _, _, _, body in streams]

@@ -35,12 +35,10 @@ KERNEL = "frenet-test-python"
 EXTRA_OF = {
     "matplotlib": "plot",
     "frenet.plots": "plot",
-    "frenet.rerun_bridge": "rerun",
-    "save_rrd": "rerun",
-    ".mcap": "mcap",
-    ".bag": "mcap",
-    ".parquet": "all",
+    ".parquet": "parquet",
 }
+#: Extras that include others.
+INCLUDES = {"all": {"plot", "parquet", "foxglove", "progress"}, "notebook": {"plot"}}
 
 
 def notebook_paths() -> list[Path]:
@@ -86,7 +84,7 @@ def test_first_cell_names_the_extras_it_needs(path: Path) -> None:
     assert extras <= extras_in_pyproject(), extras - extras_in_pyproject()
     source = "\n".join(cell.source for cell in notebook.cells if cell.cell_type == "code")
     needed = {extra for marker, extra in EXTRA_OF.items() if marker in source}
-    covered = extras | ({"mcap", "rerun", "plot", "track"} if "all" in extras else set())
+    covered = extras.union(*(INCLUDES.get(extra, set()) for extra in extras))
     assert needed <= covered, f"uses {needed - covered} without saying so in its first cell"
 
 

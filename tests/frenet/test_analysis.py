@@ -270,3 +270,38 @@ def test_results_keep_the_track_model_used() -> None:
     results = frenet.analyze(ingest.load("sim:cone?duration_s=2"))
     assert results.track is not None
     assert results.track.name == results.metadata["track"] == "seed-300m"
+
+
+def test_mass_of_the_wrong_type_names_the_parameter() -> None:
+    t = np.arange(50) * 0.1
+    with pytest.raises(UsageError, match=r"^mass must be a number of kg .* got 'heavy'"):
+        frenet.analyze_arrays(t, np.c_[t, 0 * t, 0 * t], mass="heavy")  # type: ignore[arg-type]
+    body = Trajectory(name="a", t=t, position=np.c_[t, 0 * t, 0 * t])
+    with pytest.raises(UsageError, match=r"mass\['a'\] must be a number of kg"):
+        frenet.analyze(body, mass={"a": "1 t"})  # type: ignore[dict-item]
+
+
+def test_analyze_arrays_names_itself_for_an_unknown_keyword() -> None:
+    t = np.arange(50) * 0.1
+    with pytest.raises(TypeError, match=r"analyze_arrays\(\) .* 'massa' \(did you mean 'mass'\?\)"):
+        frenet.analyze_arrays(t, np.c_[t, 0 * t, 0 * t], massa=3)
+
+
+def test_integer_nanosecond_times_are_read_as_nanoseconds() -> None:
+    start_ns = 1_700_000_000_123_456_789
+    stamps = start_ns + np.arange(400, dtype=np.int64) * 10_000_000  # 100 Hz
+    x = np.arange(400) * 0.1  # 10 m/s
+    position = np.c_[x, 0 * x, 0 * x]
+    with pytest.warns(frenet.DataWarning, match="read as nanoseconds"):
+        results = frenet.analyze_arrays(stamps, position, smoothing="finite")
+    frame = results.frames["body"]
+    assert frame["time_s"].iloc[-1] == pytest.approx(3.99, abs=1e-12)
+    assert np.allclose(frame["speed_mps"], 10.0, rtol=1e-9)
+    assert results.bodies["body"].trajectory.start_ns == start_ns
+    # Stated units win, and integer seconds stay seconds.
+    explicit = frenet.analyze_arrays(stamps // 1_000_000, position, time_unit="ms")
+    assert explicit.frames["body"]["time_s"].iloc[-1] == pytest.approx(3.99)
+    seconds = frenet.analyze_arrays(np.arange(400), position * 10, smoothing="finite")
+    assert np.allclose(seconds.frames["body"]["speed_mps"], 1.0, rtol=1e-9)
+    with pytest.raises(UsageError, match="unknown time_unit 'min'"):
+        frenet.analyze_arrays(stamps, position, time_unit="min")

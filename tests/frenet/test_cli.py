@@ -290,3 +290,47 @@ def test_simulate_parameters_round_trip_and_bad_values(tmp_path: Path) -> None:
     assert bad.returncode == 2, bad.stderr
     assert "no_such_key" in bad.stderr
     assert "Traceback" not in bad.stderr
+
+
+def test_simulated_bogie_analyses_with_every_body_in_the_section_table(tmp_path: Path) -> None:
+    out = tmp_path / "run.mcap"
+    simulated = frenet_cli("simulate", "three-piece", "--rate", "100", "-o", out)
+    assert simulated.returncode == 0, simulated.stderr
+    result = frenet_cli("analyze", out)
+    assert result.returncode == 0, result.stderr
+    assert "Traceback" not in result.stderr
+    # Side frames ride off the centreline: no flange row, shown as n/a, not a KeyError.
+    side = result.stdout.split("  side_frame_left\n", 1)[1].splitlines()[0]
+    assert side.startswith("  0:tangent") and side.split()[-2:] == ["n/a", "n/a"], side
+    wheelset = result.stdout.split("  wheelset_front\n", 1)[1].splitlines()[0]
+    assert "n/a" not in wheelset
+
+
+def test_up_minus_y_as_a_separate_argument(tmp_path: Path) -> None:
+    # A circle in a camera frame with y down: x-z is the ground plane.
+    t = np.arange(400) * 0.01
+    angle = 10.0 / 100.0 * t
+    pd.DataFrame(
+        {"time_s": t, "x_m": 100 * np.sin(angle), "y_m": 0.0, "z_m": 100 * (1 - np.cos(angle))}
+    ).to_csv(tmp_path / "camera.csv", index=False, float_format="%.17g")
+    out = tmp_path / "out.csv"
+    result = frenet_cli(
+        "analyze", tmp_path / "camera.csv", "--up", "-y", "--smoothing", "finite", "--out", out
+    )
+    assert result.returncode == 0, result.stderr
+    frame = pd.read_csv(out)
+    np.testing.assert_allclose(frame["z_m"], 0.0, atol=1e-12)  # y (down) became -z
+    np.testing.assert_allclose(frame["curvature_1pm"].iloc[5:-5], 0.01, rtol=1e-6)
+
+
+def test_outputs_are_checked_before_the_input_is_read(tmp_path: Path) -> None:
+    missing_input = tmp_path / "missing.mcap"
+    for args, part in (
+        (["--out", tmp_path / "out.txt"], "--out"),
+        (["--out", tmp_path / "no" / "out.csv"], "does not exist"),
+        (["--summary", tmp_path / "s.yaml"], "--summary"),
+        (["--rrd", tmp_path / "r.mcap"], "--rrd"),
+        (["--report", tmp_path / "nodir" / "r.html"], "--report"),
+    ):
+        result = frenet_cli("analyze", missing_input, *args)
+        assert_one_line_error(result, 2, part)

@@ -100,3 +100,11 @@ def test_recording_rejects_duplicates_and_empty() -> None:
         Recording(bodies={})
     with pytest.raises(DataError, match="differs from its name"):
         Recording(bodies={"x": make("a")})
+
+
+def test_repr_is_short_for_long_recordings() -> None:
+    t = np.arange(200_000) * 1e-3
+    body = Trajectory(name="wheelset", t=t, position=np.c_[t, 0 * t, 0 * t], mass=1568.0)
+    recording = Recording.of(body, source="log.mcap")
+    assert repr(body) == "Trajectory('wheelset': 200000 samples, 199.999 s, 1568 kg)"
+    assert repr(recording) == "Recording(1 body: wheelset; source 'log.mcap')"
