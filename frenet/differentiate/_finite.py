@@ -1,0 +1,82 @@
+"""Finite differences: Fornberg weights and the ``points``-point stencils of ``finite``."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from frenet.differentiate._common import _EXACT_RTOL, FloatArray, _is_uniform, _step
+
+
+def _fornberg(offsets: FloatArray, max_order: int) -> FloatArray:
+    """Finite-difference weights (B. Fornberg 1988), vectorised over stencils.
+
+    Args:
+        offsets: Stencil abscissae relative to the evaluation point, shape (P, M): column
+            m is the stencil of evaluation point m.
+        max_order: Highest derivative.
+
+    Returns:
+        Weights, shape (max_order + 1, P, M): derivative d at point m is
+        ``Σ_j w[d, j, m] f(x_m + offsets[j, m])``.
+    """
+    points, rows = offsets.shape
+    weights = np.zeros((max_order + 1, points, rows))
+    weights[0, 0] = 1.0
+    c1 = np.ones(rows)
+    c4 = offsets[0].copy()
+    for i in range(1, points):
+        mn = min(i, max_order)
+        c2 = np.ones(rows)
+        c5 = c4
+        c4 = offsets[i].copy()
+        for j in range(i):
+            c3 = offsets[i] - offsets[j]
+            c2 = c2 * c3
+            if j == i - 1:
+                ratio = c1 / c2
+                for k in range(mn, 0, -1):
+                    weights[k, i] = ratio * (k * weights[k - 1, i - 1] - c5 * weights[k, i - 1])
+                weights[0, i] = -ratio * c5 * weights[0, i - 1]
+            inverse = 1.0 / c3
+            for k in range(mn, 0, -1):
+                weights[k, j] = (c4 * weights[k, j] - k * weights[k - 1, j]) * inverse
+            weights[0, j] = c4 * weights[0, j] * inverse
+        c1 = c2
+    return weights
+
+
+def _finite_values(t: FloatArray, x: FloatArray, points: int) -> FloatArray:
+    """Derivatives 0..3 by `points`-point stencils (central; one-sided at the ends)."""
+    n = t.shape[0]
+    half = points // 2
+    out = np.empty((4, n, x.shape[1]))
+    out[0] = x
+    if _is_uniform(t, _EXACT_RTOL):
+        from scipy.ndimage import correlate1d
+
+        step = _step(t)
+        grid = np.arange(points, dtype=np.float64)
+        table = _fornberg(grid[:, None] - grid[None, :], 3)  # column i: evaluate at node i
+        for d in range(1, 4):
+            correlate1d(x, table[d, :, half] / step**d, axis=0, output=out[d], mode="nearest")
+            for i in range(half):
+                out[d, i] = table[d, :, i] @ x[:points] / step**d
+                out[d, n - half + i] = table[d, :, half + 1 + i] @ x[n - points :] / step**d
+        return out
+    scale = _step(t)
+    chunk = 1 << 16
+    for begin in range(0, n, chunk):
+        index = np.arange(begin, min(begin + chunk, n))
+        first = np.clip(index - half, 0, n - points)
+        offsets = np.stack([(t[first + j] - t[index]) / scale for j in range(points)])
+        weights = _fornberg(offsets, 3)
+        for j in range(points):
+            sample = x[first + j]
+            for d in range(1, 4):
+                if j == 0:
+                    out[d, index] = weights[d, j, :, None] * sample
+                else:
+                    out[d, index] += weights[d, j, :, None] * sample
+    for d in range(1, 4):
+        out[d] /= scale**d
+    return out
