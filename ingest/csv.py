@@ -5,6 +5,9 @@ case-insensitively, surrounding spaces ignored:
 
 * ``time_s`` (also t, time, timestamp): time, in ``time_unit``. An integer
   column is converted to integer nanoseconds exactly; a float column to seconds.
+  Without a ``time_unit``, an integer column whose median step is at least 1e5 is
+  read as nanoseconds (as seconds it would be a sample every 28 hours), with a
+  warning that says so; anything else as seconds.
 * ``x_m, y_m, z_m`` (also x, y, z): position, in ``length_unit``.
 * ``vx_mps, vy_mps, vz_mps`` (also vx, vy, vz): velocity, optional, all three
   or none.
@@ -52,7 +55,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from frenet.errors import DataError, UsageError
+from frenet.errors import DataError, DataWarning, UsageError
 from frenet.fileio import atomic_path
 from frenet.trajectory import Recording, Trajectory
 from ingest.timebase import regularize_time
@@ -97,7 +100,14 @@ _GROUPS: dict[str, tuple[str, ...]] = {
     "acceleration": ("ax_mps2", "ay_mps2", "az_mps2"),
     "orientation": ("qx", "qy", "qz", "qw"),
 }
+#: Canonical column name, or one of its short aliases -> the canonical name.
+_CANONICAL = {
+    **{alias: name for name, aliases in ALIASES.items() for alias in aliases},
+    **{name: name for name in ALIASES},
+}
 _OPTIONS = ("body", "columns", "length_unit", "time_unit")
+#: See the module docstring: the smallest median step of integer nanosecond stamps.
+_INTEGER_NS_MIN_STEP = 100_000
 _MIN_ROWS = 2
 _INT64_MAX = np.iinfo(np.int64).max
 
@@ -185,7 +195,10 @@ def read_csv(path: Path, **options: Any) -> Recording:
     table = _Table(source, frame, header, columns)
     values = {key: table.number(key) for key in columns if key != "body"}
     table.check_finite({key: value for key, value in values.items() if value.dtype.kind == "f"})
-    time = _time_values(path, values.pop("time_s"), time_unit)
+    raw_time = values.pop("time_s")
+    if time_unit is None:
+        time_unit = _default_time_unit(path, columns["time_s"], raw_time)
+    time = _time_values(path, raw_time, time_unit)
     scale = LENGTH_UNITS[length_unit]
     arrays: dict[str, NDArray[Any]] = {
         "position": np.column_stack([values[key] for key in _POSITION]) / scale
@@ -214,15 +227,17 @@ def read_csv(path: Path, **options: Any) -> Recording:
     )
 
 
-def _parse_options(options: Mapping[str, Any]) -> tuple[str, str, str | None, dict[str, str]]:
+def _parse_options(
+    options: Mapping[str, Any],
+) -> tuple[str | None, str, str | None, dict[str, str]]:
     """Validate reader options; return (time_unit, length_unit, body, columns)."""
     unknown = sorted(set(options) - set(_OPTIONS))
     if unknown:
         raise UsageError(
             f"read_csv: unknown option {unknown[0]!r}; options are {', '.join(_OPTIONS)}"
         )
-    time_unit = options.get("time_unit", "s")
-    if time_unit not in TIME_UNITS:
+    time_unit = options.get("time_unit")
+    if time_unit is not None and time_unit not in TIME_UNITS:
         raise UsageError(
             f"read_csv: unknown time_unit {time_unit!r}; use one of {', '.join(TIME_UNITS)}"
         )
@@ -239,12 +254,15 @@ def _parse_options(options: Mapping[str, Any]) -> tuple[str, str, str | None, di
         isinstance(value, str) for value in mapping.values()
     ):
         raise UsageError("read_csv: columns must map canonical names to column names (strings)")
-    for key in mapping:
-        if key not in ALIASES:
+    canonical: dict[str, str] = {}
+    for key, column in mapping.items():
+        name = _CANONICAL.get(str(key).lower())
+        if name is None:
             raise UsageError(
                 f"read_csv: unknown column key {key!r} in columns; use one of {', '.join(ALIASES)}"
             )
-    return time_unit, length_unit, body.strip() if body else None, dict(mapping)
+        canonical[name] = column
+    return time_unit, length_unit, body.strip() if body else None, canonical
 
 
 def _separator(path: Path) -> str | None:
@@ -472,6 +490,22 @@ class _Table:
                 f"{part[at].item()!r} on line {self.source.line(other_row)}"
             )
         return part[0].item()
+
+
+def _default_time_unit(path: Path, column: str, raw: NDArray[Any]) -> str:
+    """Return "ns" for an integer time column with steps of nanoseconds, else "s"."""
+    if raw.dtype.kind not in "iu" or raw.size < 2:
+        return "s"
+    step = float(np.median(np.diff(np.sort(raw.astype(np.float64)))))
+    if step < _INTEGER_NS_MIN_STEP:
+        return "s"
+    warnings.warn(
+        f'{path}: integer time column "{str(column).strip()}" (median step {step:.0f}) read as '
+        "nanoseconds; give the time unit (--time-unit s|ms|us|ns) if it is not",
+        DataWarning,
+        stacklevel=3,
+    )
+    return "ns"
 
 
 def _time_values(path: Path, raw: NDArray[Any], unit: str) -> NDArray[Any]:

@@ -119,7 +119,26 @@ def _reader_options(args: argparse.Namespace) -> tuple[dict[str, Any], list[str]
         options["topics"] = list(args.topic)
     if args.time is not None:
         options["time"] = args.time
+    if args.columns:
+        options["columns"] = _parse_columns(args.columns)
+    if args.time_unit is not None:
+        options["time_unit"] = args.time_unit
     return options, [item for item in args.body if "=" not in item]
+
+
+def _parse_columns(text: str) -> dict[str, str]:
+    """Turn ``--columns time=stamp,x=east`` into a mapping key -> column name.
+
+    Raises:
+        UsageError: If an item is not KEY=NAME.
+    """
+    mapping: dict[str, str] = {}
+    for item in text.split(","):
+        key, sep, name = item.partition("=")
+        if not sep or not key.strip() or not name.strip():
+            raise UsageError(f"--columns expects KEY=NAME items separated by commas, got {item!r}")
+        mapping[key.strip()] = name.strip()
+    return mapping
 
 
 def analyze_input(args: argparse.Namespace, source: str) -> Any:
@@ -175,6 +194,17 @@ def add_input_options(parser: argparse.ArgumentParser) -> None:
         default=[],
         metavar="KG|NAME=KG",
         help="body mass in kg, for all bodies or per body (repeatable)",
+    )
+    parser.add_argument(
+        "--columns",
+        metavar="KEY=NAME,…",
+        help="CSV columns by name, e.g. time=stamp,x=east,y=north,z=up (keys: time, x, y, z, "
+        "vx…, qx…, mass, body)",
+    )
+    parser.add_argument(
+        "--time-unit",
+        choices=("s", "ms", "us", "ns"),
+        help="unit of a CSV time column (default: s, or ns for integer nanosecond stamps)",
     )
     parser.add_argument("--smoothing", choices=SMOOTHING_METHODS, default="auto")
     parser.add_argument(

@@ -334,3 +334,22 @@ def test_outputs_are_checked_before_the_input_is_read(tmp_path: Path) -> None:
     ):
         result = frenet_cli("analyze", missing_input, *args)
         assert_one_line_error(result, 2, part)
+
+
+def test_columns_and_time_unit_from_the_command_line(tmp_path: Path) -> None:
+    t_ms = np.arange(400) * 10  # integer milliseconds
+    angle = 10.0 / 100.0 * t_ms * 1e-3
+    path = tmp_path / "log.csv"
+    pd.DataFrame(
+        {"stamp": t_ms, "east": 100 * np.sin(angle), "north": 100 * (1 - np.cos(angle)), "up": 0.0}
+    ).to_csv(path, index=False, float_format="%.17g")
+    out = tmp_path / "out.csv"
+    result = frenet_cli(
+        "analyze", path, "--columns", "time=stamp,x=east,y=north,z=up", "--time-unit", "ms",
+        "--smoothing", "finite", "--out", out,
+    )  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    assert "duration             3.990 s" in result.stdout
+    np.testing.assert_allclose(pd.read_csv(out)["speed_mps"], 10.0, rtol=1e-6)
+    bad = frenet_cli("analyze", path, "--columns", "time")
+    assert_one_line_error(bad, 2, "--columns")

@@ -561,3 +561,18 @@ def test_reading_leaves_input_bytes_unchanged(tmp_path: Path) -> None:
     assert path.stat().st_mtime_ns == mtime
     assert bad.read_bytes() == bad_before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.csv", "in.csv"]
+
+
+def test_integer_nanosecond_stamps_are_detected_and_said(tmp_path: Path) -> None:
+    path = tmp_path / "stamps.csv"
+    stamps = 1_700_000_000_000_000_000 + np.arange(50, dtype=np.int64) * 10_000_000
+    pd.DataFrame({"stamp": stamps, "x": np.arange(50) * 0.1, "y": 0.0, "z": 0.0}).to_csv(
+        path, index=False
+    )
+    with pytest.warns(DataWarning, match=r'integer time column "stamp" .* read as nanoseconds'):
+        body = read_csv(path, columns={"time": "stamp"})["stamps"]
+    assert body.start_ns == int(stamps[0])
+    assert body.t[-1] == pytest.approx(0.49, abs=1e-12)
+    # A stated unit is used as given, without a warning.
+    seconds = read_csv(path, columns={"time_s": "stamp"}, time_unit="ns")["stamps"]
+    assert seconds.t[-1] == pytest.approx(0.49, abs=1e-12)
