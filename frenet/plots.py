@@ -428,7 +428,7 @@ def _section_peaks_figure(
     runs: Sequence[tuple[str, Results]], pairs: Sequence[tuple[str, str]]
 ) -> Figure | None:
     """Per-section peaks of both runs as grouped bars (one panel per quantity)."""
-    from frenet.report import section_table
+    from frenet.summaries import section_table
 
     quantities = (
         ("phi_abs_max_rad", "peak |φ| (deg)", _DEG),
@@ -439,7 +439,7 @@ def _section_peaks_figure(
     tables = []
     for run_index, (_, results) in enumerate(runs):
         keep = [pair[run_index] for pair in pairs]
-        table = section_table(results)
+        table = section_table(results.frames)
         tables.append(table[table["body"].isin(keep)] if not table.empty else table)
     if any(table.empty for table in tables):
         return None

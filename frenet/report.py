@@ -5,9 +5,8 @@ PNG ``data:`` URLs, so it opens in a browser with no network. Angles, stored in 
 are shown in degrees (columns ``*_rad`` become ``*_deg``); other numbers keep their SI
 units, named in the column headers.
 
-:func:`section_table` gives the per-section statistics (in SI units and radians) that the
-report and the comparison plots use; it needs the ``section`` column of a track-relative
-analysis.
+The per-section tables are :func:`frenet.summaries.section_table` (the statistics of
+:func:`frenet.summaries.section_summary`), shown for a track-relative analysis.
 """
 
 from __future__ import annotations
@@ -35,84 +34,7 @@ if TYPE_CHECKING:
     from frenet.analysis import Results
     from frenet.track.base import TrackModel
 
-__all__ = ["SECTION_COLUMNS", "figure_png", "render_report", "section_table", "write_report"]
-
-#: Columns of :func:`section_table` beyond body and section: name → (source, reduction).
-#: Reductions: first, last, mean, max, absmax (largest magnitude), count.
-SECTION_COLUMNS: dict[str, tuple[str, str]] = {
-    "samples": ("time_s", "count"),
-    "s_track_start_m": ("s_track_m", "first"),
-    "s_track_end_m": ("s_track_m", "last"),
-    "time_start_s": ("time_s", "first"),
-    "time_end_s": ("time_s", "last"),
-    "speed_mean_mps": ("speed_mps", "mean"),
-    "track_bank_mean_rad": ("track_bank_rad", "mean"),
-    "phi_mean_rad": ("phi_rad", "mean"),
-    "phi_abs_max_rad": ("phi_rad", "absmax"),
-    "centrifugal_force_max_N": ("centrifugal_force_N", "max"),
-    "track_centrifugal_force_max_N": ("track_centrifugal_force_N", "absmax"),
-    "gravity_motion_plane_abs_max_N": ("gravity_motion_plane_N", "absmax"),
-    "track_gravity_max_N": ("track_gravity_N", "absmax"),
-    "angle_of_attack_mean_rad": ("angle_of_attack_rad", "mean"),
-    "angle_of_attack_abs_max_rad": ("angle_of_attack_rad", "absmax"),
-    "lateral_offset_abs_max_m": ("lateral_offset_m", "absmax"),
-    "flange_force_left_max_N": ("flange_force_left_N", "max"),
-    "flange_force_right_max_N": ("flange_force_right_N", "max"),
-}
-
-
-def _section_key(label: str) -> tuple[int, str]:
-    head = label.partition(":")[0]
-    return (int(head), label) if head.isdigit() else (1 << 30, label)
-
-
-def section_table(results: Results) -> pd.DataFrame:
-    """Return per-body, per-section statistics (see :data:`SECTION_COLUMNS`).
-
-    Samples beyond the track ends (empty section label) are left out; statistics whose
-    source column is absent are left out; NaN samples are skipped (a statistic with no
-    number is NaN).
-
-    Args:
-        results: Results of a track-relative analysis (frames with a ``section`` column).
-
-    Returns:
-        One row per body and section, in body order and section order; empty (no rows,
-        columns ``body`` and ``section``) when no frame has a ``section`` column.
-    """
-    rows: list[dict[str, Any]] = []
-    for body, frame in results.frames.items():
-        if "section" not in frame.columns:
-            continue
-        labels = frame["section"].astype(str).to_numpy()
-        for label in sorted(set(labels) - {""}, key=_section_key):
-            inside = labels == label
-            row: dict[str, Any] = {"body": body, "section": label}
-            for name, (source, reduction) in SECTION_COLUMNS.items():
-                if source in frame.columns:
-                    values = np.asarray(frame[source], dtype=np.float64)[inside]
-                    row[name] = _reduce(values, reduction)
-            rows.append(row)
-    table: pd.DataFrame = pd.DataFrame(rows) if rows else pd.DataFrame(columns=["body", "section"])
-    return table
-
-
-def _reduce(values: np.ndarray[Any, np.dtype[np.float64]], reduction: str) -> float | int:
-    """Apply a :data:`SECTION_COLUMNS` reduction to the finite entries (NaN if none)."""
-    if reduction == "count":
-        return len(values)
-    finite = values[np.isfinite(values)]
-    if not finite.size:
-        return math.nan
-    if reduction == "first":
-        return float(finite[0])
-    if reduction == "last":
-        return float(finite[-1])
-    if reduction == "mean":
-        return float(finite.mean())
-    if reduction == "max":
-        return float(finite.max())
-    return float(np.abs(finite).max())
+__all__ = ["figure_png", "render_report", "write_report"]
 
 
 def figure_png(figure: Figure, *, dpi: int = 100) -> bytes:
@@ -207,6 +129,7 @@ def render_report(
         The HTML text.
     """
     from frenet.progress import progress_bar
+    from frenet.summaries import section_table
 
     parts = [
         "<!DOCTYPE html>",
@@ -221,7 +144,7 @@ def render_report(
         "<h2>Summary</h2>",
         f'<div class="scroll">{_table_html(_display(results.summary), "Per-body summary")}</div>',
     ]
-    sections = section_table(results)
+    sections = section_table(results.frames)
     if not sections.empty:
         parts.append("<h2>Per-section tables</h2>")
         for body, table in sections.groupby("body", sort=False):

@@ -15,9 +15,13 @@ Conventions shared by every table:
   end samples (trapezoid weights), so the durations of the sections of a body add up to
   the time it spent on the track, and a sample interval that straddles a joint is split
   between the two sections.
-* Statistics (min, max, mean, RMS) are plain sample statistics over the finite values of
-  a section (NaN and no warning where there are none): for a uniformly sampled recording
-  they are the time statistics.
+* Statistics (min, max, mean, RMS, largest magnitude, first and last value) are plain
+  sample statistics over the finite values of a section (NaN and no warning where there
+  are none): for a uniformly sampled recording they are the time statistics.
+
+:func:`section_summary` computes the per-section statistics (tidy: one row per body,
+section and quantity); :func:`section_table` lays chosen ones out wide, one row per body
+and section, for the HTML report and the comparison plots.
 """
 
 from __future__ import annotations
@@ -27,7 +31,7 @@ import re
 import warnings
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -47,6 +51,7 @@ __all__ = [
     "HUNTING_NOISE_SIGMAS",
     "OFF_CENTRE_BODY_M",
     "SECTION_COLUMNS",
+    "SECTION_TABLE_COLUMNS",
     "SUMMARY_QUANTITIES",
     "Klingel",
     "bogie_centrifugal_sum",
@@ -55,6 +60,7 @@ __all__ = [
     "hunting_summary",
     "klingel_wavelength_m",
     "section_summary",
+    "section_table",
     "track_summaries",
 ]
 
@@ -109,7 +115,33 @@ SECTION_COLUMNS: tuple[str, ...] = (
     "max",
     "mean",
     "rms",
+    "abs_max",
+    "first",
+    "last",
 )
+
+#: Columns of :func:`section_table` beyond body and section: name → (quantity, statistic),
+#: the statistic a column of :data:`SECTION_COLUMNS`.
+SECTION_TABLE_COLUMNS: dict[str, tuple[str, str]] = {
+    "samples": ("time_s", "samples"),
+    "s_track_start_m": ("s_track_m", "first"),
+    "s_track_end_m": ("s_track_m", "last"),
+    "time_start_s": ("time_s", "first"),
+    "time_end_s": ("time_s", "last"),
+    "speed_mean_mps": ("speed_mps", "mean"),
+    "track_bank_mean_rad": ("track_bank_rad", "mean"),
+    "phi_mean_rad": ("phi_rad", "mean"),
+    "phi_abs_max_rad": ("phi_rad", "abs_max"),
+    "centrifugal_force_max_N": ("centrifugal_force_N", "max"),
+    "track_centrifugal_force_max_N": ("track_centrifugal_force_N", "abs_max"),
+    "gravity_motion_plane_abs_max_N": ("gravity_motion_plane_N", "abs_max"),
+    "track_gravity_max_N": ("track_gravity_N", "abs_max"),
+    "angle_of_attack_mean_rad": ("angle_of_attack_rad", "mean"),
+    "angle_of_attack_abs_max_rad": ("angle_of_attack_rad", "abs_max"),
+    "lateral_offset_abs_max_m": ("lateral_offset_m", "abs_max"),
+    "flange_force_left_max_N": ("flange_force_left_N", "max"),
+    "flange_force_right_max_N": ("flange_force_right_N", "max"),
+}
 
 #: Columns of :func:`flange_contact_time`.
 FLANGE_COLUMNS: tuple[str, ...] = (
@@ -272,17 +304,37 @@ def _finite(values: FloatArray) -> FloatArray:
     return values[np.isfinite(values)]
 
 
-def _stats(values: FloatArray) -> tuple[int, float, float, float, float]:
-    """Count, min, max, mean and RMS of the finite values (NaN where there are none)."""
+class _Stats(NamedTuple):
+    """Statistics of the finite values of one quantity in one section, in its unit.
+
+    The fields after ``samples`` follow the statistics columns of :data:`SECTION_COLUMNS`.
+    """
+
+    samples: int
+    low: float
+    high: float
+    mean: float
+    rms: float
+    abs_max: float
+    first: float
+    last: float
+
+
+def _stats(values: FloatArray) -> _Stats:
+    """Return the statistics of the finite values, (N,) in time order (NaN where none are)."""
     finite = _finite(values)
     if not finite.size:
-        return 0, math.nan, math.nan, math.nan, math.nan
-    return (
+        return _Stats(0, *(math.nan,) * 7)
+    low, high = float(finite.min()), float(finite.max())
+    return _Stats(
         int(finite.size),
-        float(finite.min()),
-        float(finite.max()),
+        low,
+        high,
         float(finite.mean()),
         float(np.sqrt(np.mean(finite * finite))),
+        max(abs(low), abs(high)),
+        float(finite[0]),
+        float(finite[-1]),
     )
 
 
@@ -302,8 +354,10 @@ def section_summary(
     Tidy (long) layout, one row per body, section and quantity present in the body's
     frame (columns :data:`SECTION_COLUMNS`): ``quantity`` is the column name (it carries
     the unit, repeated in ``unit``); ``samples`` counts its finite values in the section;
-    ``duration_s`` is the time spent in the section, s; ``min``, ``max``, ``mean`` and
-    ``rms`` (√(mean x²)) are in the quantity's unit. Pivot on ``quantity`` for a wide table.
+    ``duration_s`` is the time spent in the section, s; ``min``, ``max``, ``mean``, ``rms``
+    (√(mean x²)), ``abs_max`` (largest |x|), ``first`` and ``last`` (the first and last
+    finite values in time order) are in the quantity's unit. Pivot on ``quantity`` for a
+    wide table, or see :func:`section_table`.
 
     Args:
         frames: Body name → analysis frame with ``time_s`` and ``section`` columns.
@@ -322,11 +376,46 @@ def section_summary(
         for section, index in _sections(labels):
             duration = float(weights[index].sum())
             for name in present:
-                count, low, high, mean, rms = _stats(values[name][index])
-                rows.append(
-                    (body, section, name, _unit(name), count, duration, low, high, mean, rms)
-                )
+                stats = _stats(values[name][index])
+                rows.append((body, section, name, _unit(name), stats.samples, duration, *stats[1:]))
     return _table(rows, SECTION_COLUMNS)
+
+
+def section_table(frames: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
+    """Return per-body, per-section statistics laid out wide (see :data:`SECTION_TABLE_COLUMNS`).
+
+    The statistics are those of :func:`section_summary`, without the :data:`ALL_SECTIONS`
+    rows, in SI units and radians. Bodies whose frame has no ``section`` column are left
+    out, as are statistics whose quantity a frame lacks (NaN where another body has it).
+
+    Args:
+        frames: Body name → analysis frame with ``time_s`` and (for a track-relative
+            analysis) ``section`` columns.
+
+    Returns:
+        One row per body and section, in body order and track order; empty (no rows,
+        columns ``body`` and ``section``) when no frame has a ``section`` column.
+
+    Raises:
+        DataError: If a frame with a ``section`` column lacks ``time_s`` or its time is
+            not strictly increasing.
+    """
+    sectioned = {body: frame for body, frame in frames.items() if "section" in frame.columns}
+    quantities = list(dict.fromkeys(quantity for quantity, _ in SECTION_TABLE_COLUMNS.values()))
+    tidy = section_summary(sectioned, quantities=quantities)
+    tidy = tidy[tidy["section"] != ALL_SECTIONS]
+    rows: list[dict[str, Any]] = []
+    for (body, section), group in tidy.groupby(["body", "section"], sort=False):
+        by_quantity = group.set_index("quantity")
+        row: dict[str, Any] = {"body": body, "section": section}
+        for name, (quantity, statistic) in SECTION_TABLE_COLUMNS.items():
+            if quantity in by_quantity.index:
+                row[name] = by_quantity.at[quantity, statistic]
+        rows.append(row)
+    if not rows:
+        return _table(rows, ("body", "section"))
+    table: pd.DataFrame = pd.DataFrame(rows)
+    return table
 
 
 def _table(
@@ -458,18 +547,18 @@ def centrifugal_gap(frames: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
         both = np.isfinite(frenet) & np.isfinite(track)
         for section, index in _sections(labels):
             chosen = index[both[index]]
-            count, low, high, mean, rms = _stats(frenet[chosen] - track[chosen])
+            gap = _stats(frenet[chosen] - track[chosen])
             rows.append(
                 (
                     body,
                     section,
-                    count,
-                    float(frenet[chosen].mean()) if count else math.nan,
-                    float(track[chosen].mean()) if count else math.nan,
-                    mean,
-                    low,
-                    high,
-                    rms,
+                    gap.samples,
+                    float(frenet[chosen].mean()) if gap.samples else math.nan,
+                    float(track[chosen].mean()) if gap.samples else math.nan,
+                    gap.mean,
+                    gap.low,
+                    gap.high,
+                    gap.rms,
                 )
             )
     return _table(rows, CENTRIFUGAL_GAP_COLUMNS)

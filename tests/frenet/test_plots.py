@@ -21,7 +21,7 @@ from frenet.plots import (
     write_compare_plots,
     write_plots,
 )
-from frenet.report import section_table
+from frenet.summaries import section_table
 from frenet.track import get_track
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -179,7 +179,7 @@ def test_compare_overlays_both_runs(run_a: Any, run_b: Any, track: Any) -> None:
     for axes in peaks.axes:
         for patch in axes.patches:
             bars[patch.get_gid()].append(patch.get_height())
-    table = section_table(run_a)
+    table = section_table(run_a.frames)
     expected = np.degrees(table.groupby("section")["angle_of_attack_abs_max_rad"].max())
     np.testing.assert_allclose(
         bars["three-piece:angle_of_attack_abs_max_rad"], expected.to_numpy(), rtol=1e-12

@@ -1,4 +1,4 @@
-"""The HTML report, parsed with html.parser, and the per-section table behind it."""
+"""The HTML report, parsed with html.parser."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from rich.console import Console
 
 from frenet.errors import UsageError
 from frenet.progress import progress_bar, progress_enabled
-from frenet.report import SECTION_COLUMNS, render_report, section_table, write_report
+from frenet.report import render_report, write_report
 from frenet.track import get_track
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -121,23 +121,8 @@ def test_report_is_self_contained_with_tables_and_images(
     assert not list(tmp_path.glob(".*"))
 
 
-def test_section_table_statistics(results: Any, track: Any) -> None:
-    table = section_table(results)
-    front = results.frames["front"]
-    rows = table[table["body"] == "front"].set_index("section")
-    assert list(rows.index) == list(track.section_labels)
-    assert rows["samples"].sum() == np.count_nonzero(front["section"] != "")
-    curve = front[front["section"] == "2:curve"]
-    assert rows.loc["2:curve", "phi_abs_max_rad"] == pytest.approx(curve["phi_rad"].abs().max())
-    assert rows.loc["2:curve", "track_bank_mean_rad"] == pytest.approx(np.arctan(0.0762 / 1.435))
-    assert rows.loc["2:curve", "s_track_start_m"] == pytest.approx(curve["s_track_m"].iloc[0])
-    assert rows.loc["0:tangent", "track_centrifugal_force_max_N"] == pytest.approx(0.0, abs=1e-9)
-    assert set(SECTION_COLUMNS) <= set(table.columns)
-
-
 def test_report_without_track_columns_or_figures() -> None:
     plain = seed_results(("solo",), track=False, mass=None, duration_s=3.0)
-    assert section_table(plain).empty
     page = parse(render_report(plain, include_figures=False, title="Plain <run>"))
     assert page.captions == ["Per-body summary"]
     assert "Per-section tables" not in page.headings

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import pandas as pd
 import pytest
+from inspection_data import seed_results
 
 from frenet.errors import DataError, DataWarning, UsageError
 from frenet.summaries import (
@@ -17,6 +19,7 @@ from frenet.summaries import (
     FLANGE_COLUMNS,
     HUNTING_COLUMNS,
     SECTION_COLUMNS,
+    SECTION_TABLE_COLUMNS,
     Klingel,
     bogie_centrifugal_sum,
     centrifugal_gap,
@@ -24,6 +27,7 @@ from frenet.summaries import (
     hunting_summary,
     klingel_wavelength_m,
     section_summary,
+    section_table,
     track_summaries,
 )
 from frenet.track import get_track, track_forces, track_relative
@@ -181,6 +185,8 @@ def test_section_statistics_match_numpy() -> None:
             assert row["max"] == pytest.approx(values.max(), rel=1e-15)
             assert row["mean"] == pytest.approx(values.mean(), rel=1e-12)
             assert row["rms"] == pytest.approx(np.sqrt(np.mean(values**2)), rel=1e-12)
+            assert row["abs_max"] == np.abs(values).max()
+            assert (row["first"], row["last"]) == (values[0], values[-1])
     units = dict(zip(table["quantity"], table["unit"], strict=True))
     assert units == {
         "phi_rad": "rad",
@@ -200,6 +206,43 @@ def test_section_durations_add_up_to_the_time_on_track() -> None:
     assert durations["0:tangent"] == pytest.approx(0.05 + 0.15 + 0.125, rel=1e-12)
     assert durations["1:curve"] == pytest.approx(0.3 + 0.525 + 0.25, rel=1e-12)
     assert durations[ALL_SECTIONS] == pytest.approx(1.4, rel=1e-12)
+
+
+@pytest.fixture(scope="module")
+def seed_run() -> Any:
+    return seed_results(("front", "rear"), flange=True, duration_s=16.0, rate_hz=40.0)
+
+
+def test_section_table_statistics(seed_run: Any) -> None:
+    track = get_track("seed-300m")
+    table = section_table(seed_run.frames)
+    front = seed_run.frames["front"]
+    rows = table[table["body"] == "front"].set_index("section")
+    assert list(rows.index) == list(track.section_labels)
+    assert rows["samples"].sum() == np.count_nonzero(front["section"] != "")
+    curve = front[front["section"] == "2:curve"]
+    assert rows.loc["2:curve", "phi_abs_max_rad"] == pytest.approx(curve["phi_rad"].abs().max())
+    assert rows.loc["2:curve", "track_bank_mean_rad"] == pytest.approx(np.arctan(0.0762 / 1.435))
+    assert rows.loc["2:curve", "s_track_start_m"] == pytest.approx(curve["s_track_m"].iloc[0])
+    assert rows.loc["0:tangent", "track_centrifugal_force_max_N"] == pytest.approx(0.0, abs=1e-9)
+    assert set(SECTION_TABLE_COLUMNS) <= set(table.columns)
+
+
+def test_section_table_lays_out_the_section_summary(seed_run: Any) -> None:
+    table = section_table(seed_run.frames).set_index(["body", "section"])
+    tidy = section_summary(seed_run.frames, quantities=["time_s", "phi_rad", "s_track_m"])
+    tidy = tidy[tidy["section"] != ALL_SECTIONS].set_index(["body", "section", "quantity"])
+    for (body, section), row in table.iterrows():
+        for name in ("samples", "time_start_s", "phi_mean_rad", "s_track_end_m"):
+            quantity, statistic = SECTION_TABLE_COLUMNS[name]
+            assert row[name] == tidy.loc[(body, section, quantity), statistic], name
+    assert len(table) == len(tidy) // 3
+
+
+def test_section_table_is_empty_without_sections() -> None:
+    plain = seed_results(("solo",), track=False, mass=None, duration_s=3.0)
+    assert section_table(plain.frames).empty
+    assert list(section_table(plain.frames).columns) == ["body", "section"]
 
 
 def test_missing_columns_and_bad_time_are_named() -> None:
