@@ -20,7 +20,12 @@ def circle_csv(path: Path, radius: float = 50.0, speed: float = 5.0) -> Path:
     t = np.arange(600) * 0.01
     angle = speed / radius * t
     pd.DataFrame(
-        {"time_s": t, "x_m": radius * np.sin(angle), "y_m": radius * (1 - np.cos(angle)), "z_m": 0.0}
+        {
+            "time_s": t,
+            "x_m": radius * np.sin(angle),
+            "y_m": radius * (1 - np.cos(angle)),
+            "z_m": 0.0,
+        }
     ).to_csv(path, index=False, float_format="%.17g")
     return path
 

@@ -301,7 +301,8 @@ def test_simulated_bogie_analyses_with_every_body_in_the_section_table(tmp_path:
     assert "Traceback" not in result.stderr
     # Side frames ride off the centreline: no flange row, shown as n/a, not a KeyError.
     side = result.stdout.split("  side_frame_left\n", 1)[1].splitlines()[0]
-    assert side.startswith("  0:tangent") and side.split()[-2:] == ["n/a", "n/a"], side
+    assert side.startswith("  0:tangent"), side
+    assert side.split()[-2:] == ["n/a", "n/a"], side
     wheelset = result.stdout.split("  wheelset_front\n", 1)[1].splitlines()[0]
     assert "n/a" not in wheelset
 

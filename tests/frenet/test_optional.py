@@ -10,11 +10,11 @@ import ast
 import re
 import subprocess
 import sys
-import tomllib
 from importlib.metadata import packages_distributions
 from pathlib import Path
 
 import pytest
+import tomllib
 
 from frenet.errors import UsageError
 from frenet.optional import OPTIONAL, missing, require
@@ -82,7 +82,9 @@ def test_every_imported_package_is_declared() -> None:
 
 def test_the_cards_packages_are_installed_by_default() -> None:
     project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
-    core = {re.split(r"[<>=!~\[; ]", name, maxsplit=1)[0].lower() for name in project["dependencies"]}
+    core = {
+        re.split(r"[<>=!~\[; ]", name, maxsplit=1)[0].lower() for name in project["dependencies"]
+    }
     card = {"numpy", "scipy", "pandas", "mcap", "mcap-ros2-support", "rosbags", "rerun-sdk"}
     real_files = {"zstandard", "lz4", "pyyaml", "pymap3d"}
     assert card | real_files <= core, (card | real_files) - core
