@@ -5,13 +5,15 @@ The kernels are computed here rather than by ``scipy.signal.savgol_coeffs`` (whi
 polynomial on the raw sample offsets −m … m: its Vandermonde matrix has columns from 1
 to m^p, and the least-squares problem is so badly conditioned for long windows at high
 polyorder that the coefficients come out wrong (scipy issue #20825, "Numerically
-incorrect scipy.signal.savgol_coeffs"; a fix by scaling the offsets was proposed there).
-Measured with scipy 1.17.1, the kernels no longer reproduce polynomials of their own
-order (errors of order one) from about 181 samples at polyorder 7, 101 at polyorder 9
-and 1001 at polyorder 5; a second-long window at 1 kHz is a usual choice here. Scaling
-the abscissa to [-1, 1], as below, keeps the fit well conditioned: a 301-sample window
-at polyorder 7 reproduces a 7th-degree polynomial to about 1e-14 relative, its second
-derivative to about 1e-12 (tests/frenet/differentiate/test_savgol.py).
+incorrect scipy.signal.savgol_coeffs"; scaling the offsets was proposed there as the
+fix). Measured with scipy 1.17.1, its kernels no longer reproduce polynomials of their
+own order (errors of order one) from about 181 samples at polyorder 7, 101 at
+polyorder 9 and 1001 at polyorder 5, while the plug-in picks polyorder 7 with windows of
+165 to 1900 samples on the hunting cases at 100 Hz and 1 kHz. Scaling the abscissa to
+[-1, 1], as below, keeps the fit well conditioned: windows of 301 to 1001 samples at
+polyorder 7 reproduce a 7th-degree polynomial to about 1e-14 of its range and its second
+derivative to about 1e-13 in the interior, a few 1e-12 at the ends
+(tests/frenet/differentiate/test_savgol.py).
 """
 
 from __future__ import annotations
