@@ -7,10 +7,13 @@
 * :mod:`frenet.sim.wheelset`: the wheelset's equations of motion (derived in its docstring).
 * :mod:`frenet.sim.bogie`: wheelsets joined by a suspension (frames, kinematics, friction).
 * :mod:`frenet.sim.three_piece`, :mod:`frenet.sim.y25`: the two bogies of seed ch. 8.
-* :mod:`frenet.sim.bogie_run`: bogie presets → :class:`~frenet.trajectory.Recording`.
 * :mod:`frenet.sim.params`: parameters with units, parameter files, ``--set``.
 * :mod:`frenet.sim.integrator`: step-wise integration with a per-step hook.
-* :mod:`frenet.sim.run`: :func:`simulate` → :class:`~frenet.trajectory.Recording`.
+* :mod:`frenet.sim.recording`: model states → recorded bodies (sampling, exact
+  kinematics, channels, contact checks), shared by the two modules below.
+* :mod:`frenet.sim.wheelset_run`, :mod:`frenet.sim.bogie_run`: the free-wheelset and the
+  bogie presets → :class:`~frenet.trajectory.Recording`.
+* :mod:`frenet.sim.run`: :func:`simulate` (every preset) → :class:`~frenet.trajectory.Recording`.
 * :mod:`frenet.sim.command`: the ``frenet simulate`` verb (:func:`run_simulate`).
 
 Example::
@@ -27,7 +30,8 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     from frenet.sim.command import run_simulate, write_params
     from frenet.sim.contact import ContactTables, contact_tables
-    from frenet.sim.run import CHANNELS, PRESETS, parameter_table, simulate
+    from frenet.sim.recording import CHANNELS
+    from frenet.sim.run import PRESETS, parameter_table, simulate
 
 __all__ = [
     "CHANNELS",
@@ -42,7 +46,7 @@ __all__ = [
 
 _LAZY = {
     "simulate": "frenet.sim.run",
-    "CHANNELS": "frenet.sim.run",
+    "CHANNELS": "frenet.sim.recording",
     "PRESETS": "frenet.sim.run",
     "parameter_table": "frenet.sim.run",
     "ContactTables": "frenet.sim.contact",

@@ -83,12 +83,12 @@ from frenet.sim.frame import frame_samples
 from frenet.sim.integrator import StepHook
 from frenet.sim.integrator import integrate as run_steps
 from frenet.sim.wheelset import (
+    ARRAY_OPS,
+    FLOAT_OPS,
     STATE_SCALES,
     TRACK_TERMS,
     WheelsetModel,
     WheelsetParameters,
-    _ArrayOps,
-    _FloatOps,
     track_grid,
     track_key,
 )
@@ -103,6 +103,7 @@ __all__ = [
     "Suspension",
     "View",
     "dahl_rate",
+    "geometry_columns",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -118,8 +119,6 @@ _L_C2, _L_L2, _L_U2 = (TRACK_TERMS.index(name) for name in ("L_c2", "L_L2", "L_U
 _T_C2, _T_L2, _T_U2, _T_L1 = (TRACK_TERMS.index(n) for n in ("T_c2", "T_L2", "T_U2", "T_L1"))
 #: Typical sizes of a structural body's states (y, ψ, u and rates) for the tolerances.
 _BODY_SCALES = {"y": 1e-3, "psi": 1e-3, "u": 1e-3, "yd": 1e-2, "psid": 1e-2, "ud": 1e-2}
-FLOAT_OPS: Any = _FloatOps
-ARRAY_OPS: Any = _ArrayOps
 
 
 @dataclass(frozen=True)
@@ -282,22 +281,28 @@ _GEOMETRY_CACHE: dict[tuple[str, float, int], FloatArray] = {}
 
 
 def _geometry(track: TrackModel, s: FloatArray, offset: float) -> FloatArray:
-    """:func:`_geometry_columns`, kept per track geometry and offset (at most 16)."""
+    """:func:`geometry_columns`, kept per track geometry and offset (at most 16)."""
     key = track_key(track)
     if key is None:
-        return _geometry_columns(track, s, offset)
+        return geometry_columns(track, s, offset)
     entry = (key, offset, len(s))
     if entry not in _GEOMETRY_CACHE:
         if len(_GEOMETRY_CACHE) >= 16:
             _GEOMETRY_CACHE.pop(next(iter(_GEOMETRY_CACHE)))
-        columns = _geometry_columns(track, s, offset)
+        columns = geometry_columns(track, s, offset)
         columns.setflags(write=False)
         _GEOMETRY_CACHE[entry] = columns
     return _GEOMETRY_CACHE[entry]
 
 
-def _geometry_columns(track: TrackModel, s: FloatArray, offset: float) -> FloatArray:
-    """Columns of :data:`GEOMETRY_TERMS` at bogie-centre chainages s, (M, 6)."""
+def geometry_columns(track: TrackModel, s: FloatArray, offset: float) -> FloatArray:
+    """Columns of :data:`GEOMETRY_TERMS` at bogie-centre chainages s, (M, 6).
+
+    Args:
+        track: The track.
+        s: Bogie-centre chainages in m, (M,).
+        offset: Chainage offset d of the wheelset from the centre in m.
+    """
     here = frame_samples(track, s)
     there = frame_samples(track, np.clip(s + offset, 0.0, track.length))
     delta = there.position - here.position
@@ -324,7 +329,8 @@ class BogieModel:
 
     State vector: five states per wheelset (:data:`~frenet.sim.wheelset.STATE_NAMES`),
     then per structural body its positions (y, ψ[, u]) followed by their rates, then the
-    suspension's friction states.
+    suspension's friction states. ``body_slices`` holds, per structural body, the index
+    of its first state and its number of positions (2: y, ψ; 3: y, ψ, u).
 
     Args:
         track: The track.
@@ -388,10 +394,10 @@ class BogieModel:
 
     def _layout(self) -> None:
         index = 5 * len(self.wheelsets)
-        self._body_slices = []
+        self.body_slices: list[tuple[int, int]] = []
         for body in self.suspension.bodies:
             width = 2 * len(body.positions)
-            self._body_slices.append((index, len(body.positions)))
+            self.body_slices.append((index, len(body.positions)))
             index += width
         self._friction_start = index
         self.state_count = index + len(self.suspension.friction_names)
@@ -445,7 +451,7 @@ class BogieModel:
             e, h, xo, de, dh, dx = centre_row[_NT + 6 * i : _NT + 6 * i + 6]
             geometry.append((e, h, xo, V * de, V * dh, V * dx))
         bodies = []
-        for start, positions in self._body_slices:
+        for start, positions in self.body_slices:
             if positions == 3:
                 bodies.append(tuple(x[start : start + 6]))
             else:

@@ -7,7 +7,7 @@ returns one body per part:
 
 * ``wheelset_front``, ``wheelset_rear``: as part 1's wheelset (exact position, velocity,
   acceleration, the non-spinning axle frame as orientation, the wheelset mass) with all
-  of part 1's channels (:data:`frenet.sim.run.CHANNELS`: contact and flange forces,
+  of part 1's channels (:data:`frenet.sim.recording.CHANNELS`: contact and flange forces,
   flange flags, creepages per wheel) plus the suspension's loads
   (:data:`WHEELSET_SUSPENSION_CHANNELS`);
 * ``side_frame_left``, ``side_frame_right``, ``bolster`` (three-piece) or ``frame`` (Y25):
@@ -19,6 +19,7 @@ returns one body per part:
 ``Recording.track`` is the track and ``Recording.metadata`` the preset, speed, options,
 parameters with their sources, the contact summary and the modelling notes, so that
 ``frenet.analyze(recording)`` needs no options. The car body is left out, as in the seed.
+The front end for every preset is :func:`frenet.sim.run.simulate`.
 """
 
 from __future__ import annotations
@@ -31,12 +32,20 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from frenet.errors import UsageError
 from frenet.sim.bogie import BogieModel, Suspension
 from frenet.sim.contact import COLUMN_ORDER, ContactTables, contact_tables
 from frenet.sim.frame import frame_samples
 from frenet.sim.integrator import StepHook
 from frenet.sim.params import Parameter, ParameterTable
+from frenet.sim.recording import (
+    body_trajectory,
+    check_contact,
+    contact_metadata,
+    left_contact_error,
+    recording_source,
+    run_sample_times,
+    wheelset_trajectory,
+)
 from frenet.sim.three_piece import ThreePieceParameters, ThreePieceSuspension, model_parameters
 from frenet.sim.wheelset import WheelsetParameters
 from frenet.sim.y25 import Y25Parameters, Y25Suspension
@@ -46,8 +55,11 @@ __all__ = [
     "BODY_CHANNELS",
     "BOGIE_PRESETS",
     "PARAMETER_TABLES",
+    "SEED_BOGIE_SPEED_MPS",
     "WHEELSET_SUSPENSION_CHANNELS",
+    "body_kinematics",
     "build_model",
+    "record",
     "simulate_bogie",
 ]
 
@@ -188,14 +200,32 @@ def build_model(
     return model, parameters
 
 
-def _body_kinematics(
-    model: BogieModel, index: int, t: FloatArray, states: FloatArray, accelerations: dict[str, Any]
+def body_kinematics(
+    model: BogieModel,
+    index: int,
+    t: FloatArray,
+    states: FloatArray,
+    accelerations: Mapping[str, Any],
 ) -> dict[str, FloatArray]:
-    """Exact position, velocity, acceleration (N, 3) and orientation (N, 4) of a body."""
+    """Exact kinematics of a structural body from the states (module docstring).
+
+    Args:
+        model: The bogie model.
+        index: The body's index in ``model.suspension.bodies``.
+        t: Sample times in s, (N,).
+        states: States (n, N) at ``t`` in the layout of :class:`BogieModel`.
+        accelerations: The body's ``ydd`` (m/s²) and ``udd`` (m/s², along T), each (N,).
+
+    Returns:
+        ``position`` (m), ``velocity`` (m/s), ``acceleration`` (m/s²), each (N, 3) in the
+        world frame, ``orientation`` (N, 4, quaternions x, y, z, w), and (N,) each: ``s``
+        (chainage, m), ``section`` (track section index), the states ``y``, ``psi``,
+        ``u`` and their rates ``yd``, ``psid``, ``ud``.
+    """
     from scipy.spatial.transform import Rotation
 
     body = model.suspension.bodies[index]
-    start, count = model._body_slices[index]
+    start, count = model.body_slices[index]
     y, psi = states[start], states[start + 1]
     yd = states[start + count]
     if body.longitudinal:
@@ -248,10 +278,6 @@ def _frozen(values: Mapping[str, Any]) -> dict[str, NDArray[Any]]:
     return channels
 
 
-def _sections(model: BogieModel, section: NDArray[Any]) -> list[str]:
-    return [model.track.section_labels[int(i)] for i in np.unique(section)]
-
-
 def record(
     model: BogieModel,
     t: FloatArray,
@@ -272,53 +298,31 @@ def record(
     Raises:
         UsageError: If a wheelset left the contact model (part 1's check).
     """
-    from frenet.sim.run import CHANNELS, _channels, _check_contact, _kinematics
-
     result = model.evaluate(t, states)
     loads = result["loads"]
     bodies = []
     for i, (name, ws) in enumerate(zip(model.wheelset_names, model.wheelsets, strict=True)):
         out = result["wheelsets"][i]
         ws_states = states[5 * i : 5 * i + 5]
-        try:
-            _check_contact(model.tables, t, ws_states, out, overlap_limit_m)
-        except UsageError as error:
-            raise UsageError(f"{name}: {error}") from None
-        kin = _kinematics(ws, t, ws_states, out["ydd"])
-        channels = _channels(t, ws_states, out, kin)
+        # The wheel-lift warning points at the caller of frenet.sim.simulate.
+        check_contact(model.tables, t, ws_states, out, overlap_limit_m, label=name, stacklevel=4)
         external = out["external"]
-        channels.update(
-            _frozen(
-                {
-                    "suspension_force_longitudinal_N": external[0],
-                    "suspension_force_lateral_N": external[1],
-                    "suspension_vertical_load_N": -external[2],
-                    "suspension_yaw_moment_Nm": external[4],
-                }
-            )
+        suspension = _frozen(
+            {
+                "suspension_force_longitudinal_N": external[0],
+                "suspension_force_lateral_N": external[1],
+                "suspension_vertical_load_N": -external[2],
+                "suspension_yaw_moment_Nm": external[4],
+            }
         )
-        bodies.append(
-            Trajectory(
-                name=name,
-                t=t,
-                position=kin["position"],
-                velocity=kin["velocity"],
-                acceleration=kin["acceleration"],
-                orientation=kin["orientation"],
-                mass=model.wheelset_recorded_mass_kg,
-                frame_id="world",
-                metadata={
-                    "source": "frenet.sim",
-                    "role": "wheelset",
-                    "channels": channels,
-                    "channel_descriptions": {**CHANNELS, **WHEELSET_SUSPENSION_CHANNELS},
-                    "sections": _sections(model, kin["section"]),
-                },
-            )
-        )
+        wheelset = wheelset_trajectory(
+            ws, t, ws_states, out, name, model.wheelset_recorded_mass_kg, role="wheelset",
+            extra_channels=suspension, extra_descriptions=WHEELSET_SUSPENSION_CHANNELS,
+        )  # fmt: skip
+        bodies.append(wheelset)
     for index, body in enumerate(model.suspension.bodies):
         accelerations = result["bodies"][index]
-        kin = _body_kinematics(model, index, t, states, accelerations)
+        kin = body_kinematics(model, index, t, states, accelerations)
         extra = loads.channels.get(body.name, {})
         channels = _frozen(
             {
@@ -336,25 +340,15 @@ def record(
             }
         )
         bodies.append(
-            Trajectory(
-                name=body.name,
-                t=t,
-                position=kin["position"],
-                velocity=kin["velocity"],
-                acceleration=kin["acceleration"],
-                orientation=kin["orientation"],
-                mass=body.mass_kg if body.recorded_mass_kg is None else body.recorded_mass_kg,
-                frame_id="world",
-                metadata={
-                    "source": "frenet.sim",
-                    "role": body.name,
-                    "channels": channels,
-                    "channel_descriptions": {
-                        **BODY_CHANNELS,
-                        **model.suspension.channel_descriptions.get(body.name, {}),
-                    },
-                    "sections": _sections(model, kin["section"]),
-                },
+            body_trajectory(
+                body.name,
+                t,
+                kin,
+                body.mass_kg if body.recorded_mass_kg is None else body.recorded_mass_kg,
+                channels,
+                {**BODY_CHANNELS, **model.suspension.channel_descriptions.get(body.name, {})},
+                model.track,
+                role=body.name,
             )
         )
     return bodies
@@ -375,12 +369,7 @@ def _guarded(model: BogieModel, limit_m: float, on_step: StepHook | None) -> Ste
             values = table(y)[0]
             overlap = -min(values[gaps[0]], values[gaps[1]])
             if overlap > limit_m or abs(y) >= model.tables.y_max_m:
-                raise UsageError(
-                    f"{name}: simulation left the contact model at t = {t:.4g} s: lateral "
-                    f"offset {y * 1e3:.3g} mm, flange overlap {overlap * 1e3:.3g} mm (limit "
-                    f"{limit_m * 1e3:g} mm; the wheel would climb its rail); lower the speed "
-                    "or the initial disturbance"
-                )
+                raise left_contact_error(t, y, overlap, limit_m, name)
         if on_step is not None:
             on_step(t, state)
 
@@ -419,16 +408,9 @@ def simulate_bogie(
     chosen = {**table.defaults(), **dict(values)}
     V = SEED_BOGIE_SPEED_MPS if speed is None else float(speed)
     model, parameters = build_model(preset, track, V, chosen, tables)
-    duration = chosen["duration_s"]
-    duration = model.duration_max_s if duration is None else float(duration)
-    if not 0 < duration <= model.duration_max_s + 1e-9:
-        raise UsageError(
-            f"duration_s must be in (0, {model.duration_max_s:.6g}] s for this track, "
-            f"start and speed, got {chosen['duration_s']!r}"
-        )
-    from frenet.sim.run import _sample_times
-
-    t = _sample_times(min(duration, model.duration_max_s), float(chosen["sample_rate_hz"]))
+    t = run_sample_times(
+        chosen["duration_s"], model.duration_max_s, float(chosen["sample_rate_hz"])
+    )
     initial = model.initial_state(
         float(chosen["lateral_offset_m"]),
         float(chosen["lateral_velocity_mps"]),
@@ -447,22 +429,17 @@ def simulate_bogie(
         progress=progress,
     )
     bodies = record(model, t, states, float(chosen["overlap_limit_m"]))
-    summary = model.tables.summary()
-    track_name = getattr(track, "name", "track")
     return Recording.of(
         *bodies,
         track=track,
-        source=f"sim:{preset}?speed={V:g}&track={track_name}",
+        source=recording_source(preset, V, track),
         format="sim",
         preset=preset,
         speed_mps=V,
         options={key: chosen[key] for key in chosen if key not in asdict(parameters)},
         parameters=asdict(parameters),
         parameter_sources={name: p.source for name, p in table.parameters.items()},
-        contact={
-            k: (v if not isinstance(v, float) or math.isfinite(v) else None)
-            for k, v in summary.items()
-        },
+        contact=contact_metadata(model.tables),
         model={
             "car_body": "left out (seed 8.6); car_body_mass_kg adds its weight as a "
             "vertical load only",

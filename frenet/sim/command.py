@@ -117,7 +117,7 @@ def live_sample(
     else:
         names = list(model.wheelset_names)
         starts = [ws.start for ws in wheelsets]
-        bodies = list(zip(model.suspension.bodies, model._body_slices, strict=True))
+        bodies = list(zip(model.suspension.bodies, model.body_slices, strict=True))
     for i, (name, ws, start) in enumerate(zip(names, wheelsets, starts, strict=True)):
         y, psi = float(x[5 * i]), float(x[5 * i + 1])
         row = ws.tables.at(y)

@@ -54,7 +54,13 @@ from frenet.sim.bogie import BodySpec, Loads, Suspension, View, dahl_rate
 from frenet.sim.params import Parameter
 from frenet.sim.wheelset import DEFAULT_RAIL_LATERAL_STIFFNESS_NPM, TRACK_TERMS
 
-__all__ = ["ThreePieceParameters", "ThreePieceSuspension", "model_parameters"]
+__all__ = [
+    "ThreePieceParameters",
+    "ThreePieceSuspension",
+    "chosen_source",
+    "model_parameters",
+    "seed_source",
+]
 
 _G_U = TRACK_TERMS.index("g_U")
 _U_C2 = TRACK_TERMS.index("U_c2")
@@ -62,11 +68,24 @@ _SIDES = (("left", 1.0), ("right", -1.0))
 _WEDGES = (("front", 1.0), ("rear", -1.0))
 
 
-def _seed(section: str, **limits: Any) -> Any:
+def seed_source(section: str, **limits: Any) -> Any:
+    """Field metadata of a seed value: its source ``"seed <section>"`` and its limits.
+
+    Args:
+        section: The seed's section, e.g. ``"8.1 table I"``.
+        **limits: :class:`~frenet.sim.params.Parameter` options (``kind``, ``minimum``,
+            ``strict``, ``maximum``).
+    """
     return {"source": f"seed {section}", **limits}
 
 
-def _chosen(reason: str, **limits: Any) -> Any:
+def chosen_source(reason: str, **limits: Any) -> Any:
+    """Field metadata of a chosen value: its source ``"chosen: <reason>"`` and its limits.
+
+    Args:
+        reason: Why the value was chosen.
+        **limits: :class:`~frenet.sim.params.Parameter` options.
+    """
     return {"source": f"chosen: {reason}", **limits}
 
 
@@ -74,42 +93,44 @@ def _chosen(reason: str, **limits: Any) -> Any:
 class ThreePieceParameters:
     """Parameters of the three-piece bogie (SI; the source of each in its field metadata)."""
 
-    wheelbase_m: float = field(default=2.591, metadata=_seed("8.1"))
+    wheelbase_m: float = field(default=2.591, metadata=seed_source("8.1"))
     bearing_spacing_m: float = field(
-        default=2.0, metadata=_chosen("bearings at the ends of the seed's 2.06 m axle (8.4)")
+        default=2.0, metadata=chosen_source("bearings at the ends of the seed's 2.06 m axle (8.4)")
     )
-    wheelset_mass_kg: float = field(default=1500.0, metadata=_seed("8.1 table I"))
-    wheelset_roll_inertia_kgm2: float = field(default=420.0, metadata=_seed("8.1 table I"))
-    wheelset_spin_inertia_kgm2: float = field(default=100.0, metadata=_seed("8.1 table I"))
-    wheelset_yaw_inertia_kgm2: float = field(default=420.0, metadata=_seed("8.1 table I"))
-    side_frame_mass_kg: float = field(default=469.0, metadata=_seed("8.1 table I"))
-    side_frame_yaw_inertia_kgm2: float = field(default=115.0, metadata=_seed("8.1 table I"))
+    wheelset_mass_kg: float = field(default=1500.0, metadata=seed_source("8.1 table I"))
+    wheelset_roll_inertia_kgm2: float = field(default=420.0, metadata=seed_source("8.1 table I"))
+    wheelset_spin_inertia_kgm2: float = field(default=100.0, metadata=seed_source("8.1 table I"))
+    wheelset_yaw_inertia_kgm2: float = field(default=420.0, metadata=seed_source("8.1 table I"))
+    side_frame_mass_kg: float = field(default=469.0, metadata=seed_source("8.1 table I"))
+    side_frame_yaw_inertia_kgm2: float = field(default=115.0, metadata=seed_source("8.1 table I"))
     side_frame_height_m: float = field(
-        default=0.457, metadata=_chosen("at the axle height, like the bolster (seed 8.1)")
+        default=0.457, metadata=chosen_source("at the axle height, like the bolster (seed 8.1)")
     )
-    bolster_mass_kg: float = field(default=500.0, metadata=_seed("8.1 table I"))
-    bolster_yaw_inertia_kgm2: float = field(default=175.0, metadata=_seed("8.1 table I"))
-    bolster_height_m: float = field(default=0.457, metadata=_seed("8.1"))
-    wedge_mass_kg: float = field(default=10.0, metadata=_seed("8.1 table I"))
+    bolster_mass_kg: float = field(default=500.0, metadata=seed_source("8.1 table I"))
+    bolster_yaw_inertia_kgm2: float = field(default=175.0, metadata=seed_source("8.1 table I"))
+    bolster_height_m: float = field(default=0.457, metadata=seed_source("8.1"))
+    wedge_mass_kg: float = field(default=10.0, metadata=seed_source("8.1 table I"))
     car_body_mass_kg: float = field(
         default=0.0,
         metadata={"source": "seed 8.6: the car body is left out", "strict": False},
     )
-    bearing_stiffness_n_per_m: float = field(default=1.75e7, metadata=_seed("8.1"))
-    bearing_damping_ns_per_m: float = field(default=1.75e5, metadata=_seed("8.1"))
+    bearing_stiffness_n_per_m: float = field(default=1.75e7, metadata=seed_source("8.1"))
+    bearing_damping_ns_per_m: float = field(default=1.75e5, metadata=seed_source("8.1"))
     springs_per_side: int = field(
         default=2,
-        metadata=_seed("8.1: two springs between each side frame and the bolster", kind="integer"),
+        metadata=seed_source(
+            "8.1: two springs between each side frame and the bolster", kind="integer"
+        ),
     )
     spring_lateral_stiffness_n_per_m: float = field(
-        default=1e6, metadata=_seed("8.1", strict=False)
+        default=1e6, metadata=seed_source("8.1", strict=False)
     )
     spring_longitudinal_stiffness_n_per_m: float = field(
-        default=1e6, metadata=_seed("8.1", strict=False)
+        default=1e6, metadata=seed_source("8.1", strict=False)
     )
     spring_spacing_m: float = field(
         default=0.25,
-        metadata=_chosen(
+        metadata=chosen_source(
             "distance along the side frame between the two springs of a side (sets the "
             "springs' share of the warp stiffness); the seed gives none",
             strict=False,
@@ -117,31 +138,33 @@ class ThreePieceParameters:
     )
     wedge_spacing_m: float = field(
         default=0.4,
-        metadata=_chosen(
+        metadata=chosen_source(
             "distance between the front and rear wedge contacts on the columns (the "
             "bolster end's width); the seed gives none"
         ),
     )
     wedge_angle_rad: float = field(
         default=math.radians(45.0),
-        metadata=_seed("8.1: 45° inclined face", maximum=math.pi / 2),
+        metadata=seed_source("8.1: 45° inclined face", maximum=math.pi / 2),
     )
-    wedge_friction: float = field(default=0.5, metadata=_seed("8.5", strict=False))
+    wedge_friction: float = field(default=0.5, metadata=seed_source("8.5", strict=False))
     contact_stiffness_n_per_m: float = field(
         default=1e6,
-        metadata=_seed("8.5: compliant contact k; also the pre-sliding stiffness of friction"),
+        metadata=seed_source(
+            "8.5: compliant contact k; also the pre-sliding stiffness of friction"
+        ),
     )
     contact_damping_ns_per_m: float = field(
-        default=1e3, metadata=_seed("8.5: compliant contact c_n", strict=False)
+        default=1e3, metadata=seed_source("8.5: compliant contact c_n", strict=False)
     )
     friction_velocity_mps: float = field(
         default=1e-5,
-        metadata=_chosen(
+        metadata=chosen_source(
             "smoothing velocity ε of |v| in Dahl's law (numerical; results move < 0.05 % "
             "down to 1e-7)"
         ),
     )
-    wheel_rail_friction: float = field(default=0.5, metadata=_seed("8.4"))
+    wheel_rail_friction: float = field(default=0.5, metadata=seed_source("8.4"))
     rail_lateral_stiffness_n_per_m: float = field(
         default=DEFAULT_RAIL_LATERAL_STIFFNESS_NPM,
         metadata={"source": "Cooperrider 1972 (flange contact stiffness, as in part 1's wheelset)"},

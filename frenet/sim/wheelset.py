@@ -122,7 +122,9 @@ from frenet.sim.integrator import integrate as run_steps
 from frenet.track.base import TrackModel
 
 __all__ = [
+    "ARRAY_OPS",
     "DEFAULT_RAIL_LATERAL_STIFFNESS_NPM",
+    "FLOAT_OPS",
     "STATE_NAMES",
     "TRACK_TERMS",
     "WheelsetModel",
@@ -343,6 +345,11 @@ class _ArrayOps:
         return np.maximum(x, 0.0) + np.log1p(np.exp(-np.abs(x)))
 
 
+#: The maths for floats (the integrator's right-hand side) and for arrays (evaluation of
+#: whole recordings), passed as ``ops`` (typed loosely: same methods, different types).
+FLOAT_OPS: Any = _FloatOps
+ARRAY_OPS: Any = _ArrayOps
+
 _COL = {name: index for index, name in enumerate(COLUMN_ORDER)}
 
 
@@ -483,7 +490,7 @@ class WheelsetModel:
                 order.
             x: The five states (floats, or arrays (k,) with ``ops=ARRAY_OPS``).
             external: Loads of the suspension on the wheelset, see :meth:`evaluate`.
-            ops: Maths for floats (default) or arrays (``frenet.sim.bogie.ARRAY_OPS``).
+            ops: Maths for floats (default) or arrays (:data:`ARRAY_OPS`).
         """
         y, psi, yd, psid, ws = x
         ops = _FloatOps if ops is None else ops

@@ -45,7 +45,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from frenet.sim.bogie import BodySpec, Loads, Suspension, View, dahl_rate
-from frenet.sim.three_piece import _chosen, _seed
+from frenet.sim.three_piece import chosen_source, seed_source
 from frenet.sim.wheelset import DEFAULT_RAIL_LATERAL_STIFFNESS_NPM, TRACK_TERMS
 
 __all__ = ["Y25Parameters", "Y25Suspension"]
@@ -60,56 +60,59 @@ _AXLES = (("front", 1.0), ("rear", -1.0))
 class Y25Parameters:
     """Parameters of the Y25 bogie (SI; the source of each in its field metadata)."""
 
-    wheelbase_m: float = field(default=2.591, metadata=_seed("8.2"))
+    wheelbase_m: float = field(default=2.591, metadata=seed_source("8.2"))
     axle_box_spacing_m: float = field(
-        default=2.0, metadata=_chosen("axle boxes at the ends of the seed's 2.06 m axle (8.4)")
+        default=2.0,
+        metadata=chosen_source("axle boxes at the ends of the seed's 2.06 m axle (8.4)"),
     )
-    wheelset_mass_kg: float = field(default=1225.0, metadata=_seed("8.2 table II"))
-    wheelset_roll_inertia_kgm2: float = field(default=750.0, metadata=_seed("8.2 table II"))
-    wheelset_spin_inertia_kgm2: float = field(default=140.0, metadata=_seed("8.2 table II"))
-    wheelset_yaw_inertia_kgm2: float = field(default=750.0, metadata=_seed("8.2 table II"))
-    axle_box_mass_kg: float = field(default=50.0, metadata=_seed("8.2 table II"))
-    spring_holder_mass_kg: float = field(default=5.0, metadata=_seed("8.2 table II"))
-    frame_mass_kg: float = field(default=2500.0, metadata=_seed("8.2 table II"))
-    frame_yaw_inertia_kgm2: float = field(default=2500.0, metadata=_seed("8.2 table II"))
-    frame_height_m: float = field(default=0.457, metadata=_seed("8.2"))
+    wheelset_mass_kg: float = field(default=1225.0, metadata=seed_source("8.2 table II"))
+    wheelset_roll_inertia_kgm2: float = field(default=750.0, metadata=seed_source("8.2 table II"))
+    wheelset_spin_inertia_kgm2: float = field(default=140.0, metadata=seed_source("8.2 table II"))
+    wheelset_yaw_inertia_kgm2: float = field(default=750.0, metadata=seed_source("8.2 table II"))
+    axle_box_mass_kg: float = field(default=50.0, metadata=seed_source("8.2 table II"))
+    spring_holder_mass_kg: float = field(default=5.0, metadata=seed_source("8.2 table II"))
+    frame_mass_kg: float = field(default=2500.0, metadata=seed_source("8.2 table II"))
+    frame_yaw_inertia_kgm2: float = field(default=2500.0, metadata=seed_source("8.2 table II"))
+    frame_height_m: float = field(default=0.457, metadata=seed_source("8.2"))
     car_body_mass_kg: float = field(
         default=0.0,
         metadata={"source": "seed 8.6: the car body is left out", "strict": False},
     )
     springs_per_axle_box: int = field(
         default=2,
-        metadata=_seed(
+        metadata=seed_source(
             "8.2: one spring under the frame, one under the spring holder", kind="integer"
         ),
     )
     spring_lateral_stiffness_n_per_m: float = field(
-        default=1e6, metadata=_seed("8.2: as the three-piece bogie's (8.1)", strict=False)
+        default=1e6, metadata=seed_source("8.2: as the three-piece bogie's (8.1)", strict=False)
     )
     spring_longitudinal_stiffness_n_per_m: float = field(
-        default=1e6, metadata=_seed("8.2: as the three-piece bogie's (8.1)", strict=False)
+        default=1e6, metadata=seed_source("8.2: as the three-piece bogie's (8.1)", strict=False)
     )
-    lenoir_link_stiffness_n_per_m: float = field(default=2e7, metadata=_seed("8.2"))
+    lenoir_link_stiffness_n_per_m: float = field(default=2e7, metadata=seed_source("8.2"))
     lenoir_link_angle_rad: float = field(
         default=math.radians(60.0),
-        metadata=_seed("8.2: 60° to the horizontal", maximum=math.pi / 2),
+        metadata=seed_source("8.2: 60° to the horizontal", maximum=math.pi / 2),
     )
-    lenoir_friction: float = field(default=0.5, metadata=_seed("8.5", strict=False))
+    lenoir_friction: float = field(default=0.5, metadata=seed_source("8.5", strict=False))
     contact_stiffness_n_per_m: float = field(
         default=1e6,
-        metadata=_seed("8.5: compliant contact k; also the pre-sliding stiffness of friction"),
+        metadata=seed_source(
+            "8.5: compliant contact k; also the pre-sliding stiffness of friction"
+        ),
     )
     contact_damping_ns_per_m: float = field(
-        default=1e3, metadata=_seed("8.5: compliant contact c_n", strict=False)
+        default=1e3, metadata=seed_source("8.5: compliant contact c_n", strict=False)
     )
     friction_velocity_mps: float = field(
         default=1e-5,
-        metadata=_chosen(
+        metadata=chosen_source(
             "smoothing velocity ε of |v| in Dahl's law (numerical; results move < 0.05 % "
             "down to 1e-7)"
         ),
     )
-    wheel_rail_friction: float = field(default=0.5, metadata=_seed("8.4"))
+    wheel_rail_friction: float = field(default=0.5, metadata=seed_source("8.4"))
     rail_lateral_stiffness_n_per_m: float = field(
         default=DEFAULT_RAIL_LATERAL_STIFFNESS_NPM,
         metadata={"source": "Cooperrider 1972 (flange contact stiffness, as in part 1's wheelset)"},

@@ -9,10 +9,10 @@ import pytest
 
 from frenet.errors import UsageError
 from frenet.sim import simulate
-from frenet.sim.bogie import BogieModel, NoSuspension, _geometry_columns
-from frenet.sim.bogie_run import PARAMETER_TABLES, _body_kinematics, build_model, record
+from frenet.sim.bogie import BogieModel, NoSuspension, geometry_columns
+from frenet.sim.bogie_run import PARAMETER_TABLES, body_kinematics, build_model, record
 from frenet.sim.contact import ContactTables
-from frenet.sim.run import _sample_times
+from frenet.sim.recording import sample_times
 from frenet.sim.wheelset import WheelsetParameters
 from frenet.track import get_track
 from frenet.trajectory import Recording
@@ -30,7 +30,7 @@ def test_one_wheelset_at_zero_wheelbase_is_part_one(
         get_track("seed-300m"), apta_tables, WheelsetParameters(), 15.0, 0.0,
         (0.0,), ("wheelset",), NoSuspension(),
     )  # fmt: skip
-    t = _sample_times(model.duration_max_s, 200.0)
+    t = sample_times(model.duration_max_s, 200.0)
     states = model.integrate(model.initial_state(0.0, 0.3), t, method="LSODA", rtol=1e-6)
     body = record(model, t, states, 0.005)[0]
     reference = concept_recording["wheelset"]
@@ -93,7 +93,7 @@ def test_body_kinematics_are_exact_derivatives(start: float) -> None:
     t = np.arange(0.0, 0.5, h)
     omega = 6.3
     states = np.zeros((model.state_count, len(t)))
-    index, count = model._body_slices[0]  # side_frame_left: y, ψ, u and rates
+    index, count = model.body_slices[0]  # side_frame_left: y, ψ, u and rates
     amplitudes = (0.004, 0.002, 0.003)
     for k, amplitude in enumerate(amplitudes):
         states[index + k] = amplitude * np.sin(omega * t + k)
@@ -102,7 +102,7 @@ def test_body_kinematics_are_exact_derivatives(start: float) -> None:
         "ydd": -(omega**2) * states[index],
         "udd": -(omega**2) * states[index + 2],
     }
-    kin = _body_kinematics(model, 0, t, states, accelerations)
+    kin = body_kinematics(model, 0, t, states, accelerations)
     for value, derivative in (
         (kin["position"], kin["velocity"]),
         (kin["velocity"], kin["acceleration"]),
@@ -181,7 +181,7 @@ def test_connection_geometry_on_the_curve() -> None:
     a = 1.2955
     s = np.array([120.0, 135.0, 150.0])
     for offset in (a, -a):
-        e, h, x_minus_d, de, dh, _ = _geometry_columns(track, s, offset).T
+        e, h, x_minus_d, de, dh, _ = geometry_columns(track, s, offset).T
         assert e == pytest.approx(radius * (1 - math.cos(a / radius)) * math.cos(bank), rel=1e-6)
         assert h == pytest.approx(offset / radius * math.cos(bank), rel=1e-6)
         assert x_minus_d == pytest.approx(radius * math.sin(offset / radius) - offset, abs=1e-9)

@@ -25,7 +25,7 @@ import pytest
 
 from frenet.analysis import Results
 from frenet.sim.bogie_run import BODY_CHANNELS, WHEELSET_SUSPENSION_CHANNELS
-from frenet.sim.run import CHANNELS
+from frenet.sim.recording import CHANNELS
 from frenet.trajectory import Recording
 
 GRAVITY = 9.80665

@@ -11,7 +11,7 @@ from scipy.spatial.transform import Rotation
 from frenet.errors import UsageError
 from frenet.sim import CHANNELS, simulate
 from frenet.sim.contact import ContactTables
-from frenet.sim.run import _kinematics
+from frenet.sim.recording import wheelset_kinematics
 from frenet.sim.wheelset import WheelsetModel, WheelsetParameters
 from frenet.track import get_track
 from frenet.trajectory import Recording
@@ -104,7 +104,7 @@ def test_kinematics_are_exact_derivatives_of_the_position(
     ydd = -(omega**2) * y
     psi = 0.004 * np.cos(omega * t)
     states = np.vstack([y, psi, yd, np.zeros_like(t), np.zeros_like(t)])
-    kin = _kinematics(model, t, states, ydd)
+    kin = wheelset_kinematics(model, t, states, ydd)
     velocity = _central(kin["position"], h)
     acceleration = _central(kin["velocity"], h)
     assert _relative(velocity, kin["velocity"][2:-2]).max() < 1e-6
