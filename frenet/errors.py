@@ -7,6 +7,8 @@ traceback.
 
 from __future__ import annotations
 
+import reprlib
+
 
 class FrenetError(Exception):
     """Base class of every error the toolkit raises on purpose."""
@@ -25,3 +27,26 @@ class UsageError(FrenetError, ValueError):
 
 class DataWarning(UserWarning):
     """Input data was repaired or looks suspicious (rows sorted, duplicates dropped...)."""
+
+
+_SHORT = reprlib.Repr()
+_SHORT.maxstring = 60
+_SHORT.maxother = 60
+_SHORT.maxlist = _SHORT.maxtuple = _SHORT.maxdict = _SHORT.maxset = 6
+_SHORT.maxlevel = 3
+
+
+def shorten(value: object, limit: int = 80) -> str:
+    """Return a short, printable representation of ``value`` for an error message.
+
+    Values from files may be huge or hold control characters (NUL bytes, terminal escape
+    sequences): the result is ``repr``-escaped, cut inside long strings and containers,
+    and at most ``limit`` characters long.
+
+    Args:
+        value: Any value read from an input.
+        limit: The longest result, in characters.
+    """
+    text = _SHORT.repr(value)
+    text = "".join(c if c.isprintable() else f"\\x{ord(c):02x}" for c in text)
+    return text if len(text) <= limit else text[: limit - 1] + "…"

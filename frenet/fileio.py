@@ -16,6 +16,7 @@ import os
 import uuid
 from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
+from contextvars import ContextVar
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -27,16 +28,23 @@ if TYPE_CHECKING:
     import pandas as pd
 
 __all__ = [
+    "MAX_DOCUMENT_BYTES",
+    "MAX_DOCUMENT_DEPTH",
+    "PARQUET_ROW_GROUP",
     "TABLE_SUFFIXES",
     "atomic_path",
     "jsonable",
     "read_document",
+    "staged_outputs",
     "write_json",
     "write_table",
 ]
 
 #: File suffixes :func:`write_table` understands.
 TABLE_SUFFIXES = (".csv", ".parquet")
+#: Rows per Parquet row group: about 40 MB of a 40-column float table, a unit readers
+#: (pandas, pyarrow, DuckDB, Dask) load and skip efficiently.
+PARQUET_ROW_GROUP = 131_072
 
 
 @contextmanager
@@ -66,13 +74,44 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     if target.is_dir():
         raise UsageError(f"{target}: is a directory, not a file")
     temporary = directory / f".{target.name}.{uuid.uuid4().hex[:12]}.tmp"
+    staged = _STAGED.get()
     try:
         yield temporary
         _flush_to_disk(temporary)
-        os.replace(temporary, target)
+        if staged is None:
+            os.replace(temporary, target)
+        else:
+            staged.append((temporary, target))
     except BaseException:
         temporary.unlink(missing_ok=True)
         raise
+
+
+#: The outputs written inside :func:`staged_outputs`: (temporary, target) pairs.
+_STAGED: ContextVar[list[tuple[Path, Path]] | None] = ContextVar("frenet_staged", default=None)
+
+
+@contextmanager
+def staged_outputs() -> Iterator[None]:
+    """Commit every :func:`atomic_path` output written in the block together, at its end.
+
+    Inside the block each writer finishes its temporary file but does not move it onto
+    its target; when the block ends without an error, all of them are moved, in the order
+    they were written. If the block raises (a later output fails, Ctrl-C, SIGTERM turned
+    into an exception), every temporary file is removed and no target is touched.
+    """
+    pending: list[tuple[Path, Path]] = []
+    token = _STAGED.set(pending)
+    try:
+        yield
+    except BaseException:
+        for temporary, _ in pending:
+            temporary.unlink(missing_ok=True)
+        raise
+    finally:
+        _STAGED.reset(token)
+    for temporary, target in pending:
+        os.replace(temporary, target)
 
 
 def _flush_to_disk(path: Path) -> None:
@@ -115,7 +154,16 @@ def write_table(frame: pd.DataFrame, path: str | os.PathLike[str]) -> None:
             # pandas' default float format is repr(): shortest string that round-trips.
             frame.to_csv(temporary, index=False, lineterminator="\n")
         else:
-            frame.to_parquet(temporary, engine="pyarrow", index=False)
+            # Dictionary encoding only for text columns: on float columns it costs more
+            # time than any other step of a large analysis and makes the file larger.
+            text = [str(name) for name in frame.columns if frame[name].dtype.kind in "OSU"]
+            frame.to_parquet(
+                temporary,
+                engine="pyarrow",
+                index=False,
+                use_dictionary=text,
+                row_group_size=PARQUET_ROW_GROUP,
+            )
 
 
 def write_json(obj: Any, path: str | os.PathLike[str]) -> None:
@@ -170,8 +218,19 @@ def jsonable(value: Any, *, fallback: Callable[[Any], Any] | None = None) -> Any
     raise TypeError(f"cannot write a {type(value).__name__} as JSON")
 
 
+#: Limits on the documents :func:`read_document` accepts (track and parameter files are a
+#: few kilobytes; a measured centreline of 1e5 survey points is about 10 MB).
+MAX_DOCUMENT_BYTES = 64 * 1024 * 1024
+MAX_DOCUMENT_DEPTH = 32
+
+
 def read_document(path: str | os.PathLike[str], what: str) -> Any:
     """Parse a JSON (``.json``) or YAML (any other suffix) file.
+
+    YAML is read with the safe loader, without aliases (``*name``: a file of a few hundred
+    bytes can expand into gigabytes through nested aliases, and our files never need
+    them). Files over :data:`MAX_DOCUMENT_BYTES` and documents nested deeper than
+    :data:`MAX_DOCUMENT_DEPTH` are refused.
 
     Args:
         path: The file.
@@ -181,30 +240,76 @@ def read_document(path: str | os.PathLike[str], what: str) -> Any:
         The parsed document (mappings, lists and plain values).
 
     Raises:
-        DataError: One line naming the file: missing, unreadable, or not valid JSON/YAML
-            (with the line of the fault).
+        DataError: One line naming the file: missing, unreadable, too large or too deep, or
+            not valid JSON/YAML (with the line of the fault).
     """
     target = Path(path)
     where = os.fspath(path)
     try:
+        size = target.stat().st_size
+        if size > MAX_DOCUMENT_BYTES:
+            raise DataError(
+                f"{where}: the {what} is {size} bytes; at most {MAX_DOCUMENT_BYTES} are read"
+            )
         text = target.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise DataError(f"{where}: no such {what}") from None
     except (OSError, UnicodeDecodeError) as error:
         raise DataError(f"{where}: cannot read the {what} ({error})") from None
-    if target.suffix.lower() == ".json":
-        try:
-            return json.loads(text)
-        except json.JSONDecodeError as error:
-            raise DataError(
-                f"{where}: not valid JSON ({error.msg} at line {error.lineno})"
-            ) from None
+    try:
+        document = (
+            _parse_json(text, where)
+            if target.suffix.lower() == ".json"
+            else _parse_yaml(text, where)
+        )
+    except RecursionError:
+        raise DataError(f"{where}: the {what} is nested too deeply") from None
+    _check_depth(document, where, what)
+    return document
+
+
+def _parse_json(text: str, where: str) -> Any:
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as error:
+        raise DataError(f"{where}: not valid JSON ({error.msg} at line {error.lineno})") from None
+    except ValueError as error:  # integers over the int-string conversion limit
+        raise DataError(f"{where}: not valid JSON ({error})") from None
+
+
+def _parse_yaml(text: str, where: str) -> Any:
     import yaml
 
+    class _NoAliasLoader(yaml.SafeLoader):
+        def compose_node(self, parent: Any, index: Any) -> Any:
+            if self.check_event(yaml.AliasEvent):
+                event: Any = self.peek_event()  # type: ignore[no-untyped-call]
+                raise DataError(
+                    f"{where}: YAML aliases are not accepted (*{event.anchor} at line "
+                    f"{event.start_mark.line + 1})"
+                )
+            return super().compose_node(parent, index)
+
     try:
-        return yaml.safe_load(text)
+        return yaml.load(text, Loader=_NoAliasLoader)  # a SafeLoader
     except yaml.YAMLError as error:
         mark = getattr(error, "problem_mark", None)
         at = f" at line {mark.line + 1}" if mark is not None else ""
         problem = " ".join(str(getattr(error, "problem", None) or error).split())
-        raise DataError(f"{where}: not valid YAML ({problem}{at})") from None
+        raise DataError(f"{where}: not valid YAML ({problem[:200]}{at})") from None
+    except ValueError as error:  # integers over the int-string conversion limit
+        raise DataError(f"{where}: not valid YAML ({str(error)[:200]})") from None
+
+
+def _check_depth(document: Any, where: str, what: str) -> None:
+    """Refuse documents nested deeper than :data:`MAX_DOCUMENT_DEPTH` (iteratively)."""
+    pending: list[tuple[Any, int]] = [(document, 1)]
+    while pending:
+        value, depth = pending.pop()
+        if isinstance(value, (dict, list)):
+            if depth > MAX_DOCUMENT_DEPTH:
+                raise DataError(
+                    f"{where}: the {what} is nested more than {MAX_DOCUMENT_DEPTH} levels deep"
+                )
+            items = value.values() if isinstance(value, dict) else value
+            pending.extend((item, depth + 1) for item in items)

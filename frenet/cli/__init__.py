@@ -5,16 +5,22 @@ each adding its sub-parser; this module builds the parser and maps the toolkit's
 to exit statuses.
 
 Exit status: 0 on success, 2 on a usage error, 1 on bad data (one line on stderr that
-names the file, row, column or topic at fault; no traceback), 130 when interrupted.
+names the file, row, column or topic at fault; no traceback), 130 when interrupted (Ctrl-C)
+and 143 on SIGTERM. Outputs are committed together when the command succeeds: an error or an
+interruption leaves every existing output as it was and no temporary file behind.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
+import threading
 import warnings
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from types import FrameType
 from typing import TextIO
 
 from frenet import __version__
@@ -31,10 +37,33 @@ from frenet.cli._inspect import add_inspect
 from frenet.cli._simulate import add_simulate
 from frenet.cli._track import add_track
 from frenet.errors import FrenetError, UsageError
+from frenet.fileio import staged_outputs
 
 __all__ = ["EXIT_DATA", "EXIT_OK", "EXIT_USAGE", "SMOOTHING_METHODS", "build_parser", "main"]
 
-EXIT_INTERRUPTED = 130
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report it
+EXIT_TERMINATED = 143  # 128 + SIGTERM
+
+
+class _Terminated(BaseException):
+    """SIGTERM arrived: unwind like Ctrl-C so temporary outputs are removed."""
+
+
+@contextmanager
+def _terminate_as_exception() -> Iterator[None]:
+    """Turn SIGTERM into :class:`_Terminated` while the block runs (main thread only)."""
+
+    def handler(signum: int, frame: FrameType | None) -> None:
+        raise _Terminated
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -73,11 +102,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     given = sys.argv[1:] if argv is None else argv
     args = parser.parse_args(join_dashed_values(given, {"--up": UP_AXES}))
-    with warnings.catch_warnings():
+    with warnings.catch_warnings(), _terminate_as_exception():
         warnings.simplefilter("default")
         warnings.showwarning = _show_warning
         try:
-            status: int = args.run(args)
+            with staged_outputs():  # every output appears at the end, or none does
+                status: int = args.run(args)
+        except _Terminated:
+            print("frenet: terminated; no output was written", file=sys.stderr)
+            return EXIT_TERMINATED
         except UsageError as exc:
             print(f"frenet: error: {exc}", file=sys.stderr)
             return EXIT_USAGE
@@ -85,7 +118,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"frenet: error: {exc}", file=sys.stderr)
             return EXIT_DATA
         except KeyboardInterrupt:
-            print("frenet: interrupted", file=sys.stderr)
+            print("frenet: interrupted; no output was written", file=sys.stderr)
             return EXIT_INTERRUPTED
         except BrokenPipeError:  # output piped into a reader that stopped (| head)
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

@@ -354,3 +354,27 @@ def test_columns_and_time_unit_from_the_command_line(tmp_path: Path) -> None:
     np.testing.assert_allclose(pd.read_csv(out)["speed_mps"], 10.0, rtol=1e-6)
     bad = frenet_cli("analyze", path, "--columns", "time")
     assert_one_line_error(bad, 2, "--columns")
+
+
+@pytest.mark.parametrize(("signal_number", "status"), [(15, 143), (2, 130)])
+def test_a_signal_mid_run_leaves_no_output_and_no_temporary(
+    tmp_path: Path, signal_number: int, status: int
+) -> None:
+    import signal as signals
+    import time
+
+    out = tmp_path / "slow.mcap"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "frenet", "simulate", "three-piece", "--speed", "2", "-o", out],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    time.sleep(3.0)  # tables built, integrating: 150 s of simulated time take far longer
+    assert process.poll() is None, "the run ended before the signal"
+    process.send_signal(signals.Signals(signal_number))
+    _, stderr = process.communicate(timeout=60)
+    assert process.returncode == status, stderr
+    assert "Traceback" not in stderr
+    assert stderr.strip().splitlines()[-1].startswith("frenet: ")
+    assert list(tmp_path.iterdir()) == []

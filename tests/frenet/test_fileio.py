@@ -10,8 +10,15 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from frenet.errors import UsageError
-from frenet.fileio import atomic_path, write_json, write_table
+from frenet.errors import DataError, UsageError, shorten
+from frenet.fileio import (
+    MAX_DOCUMENT_DEPTH,
+    atomic_path,
+    read_document,
+    staged_outputs,
+    write_json,
+    write_table,
+)
 
 
 @dataclass(frozen=True)
@@ -68,7 +75,10 @@ def test_unknown_suffix_lists_supported(tmp_path: Path) -> None:
 def test_missing_pyarrow_is_a_usage_error(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     # A None entry in sys.modules makes `import pyarrow` raise ImportError.
     monkeypatch.setitem(sys.modules, "pyarrow", None)
-    with pytest.raises(UsageError, match=r"install frenet-toolkit\[all\] for Parquet"):
+    with pytest.raises(
+        UsageError,
+        match=r"pyarrow package; install it with pip install 'frenet-toolkit\[parquet\]'",
+    ):
         write_table(_frame(), tmp_path / "out.parquet")
 
 
@@ -165,3 +175,79 @@ def test_write_json_unserialisable_keeps_old_file(tmp_path: Path) -> None:
         write_json({"a": {1, 2}}, path)
     assert json.loads(path.read_text()) == {"a": 1}
     assert [p.name for p in tmp_path.iterdir()] == ["summary.json"]
+
+
+def test_parquet_dictionary_encodes_text_columns_only(tmp_path: Path) -> None:
+    import pyarrow.parquet as pq
+
+    frame = pd.DataFrame(
+        {"x_m": np.linspace(0, 1, 1000), "section": ["0:tangent"] * 500 + ["2:curve"] * 500}
+    )
+    write_table(frame, tmp_path / "t.parquet")
+    columns = pq.ParquetFile(tmp_path / "t.parquet").metadata.row_group(0)
+    encodings = {columns.column(i).path_in_schema: columns.column(i).encodings for i in range(2)}
+    assert not any("DICTIONARY" in e for e in encodings["x_m"]), encodings
+    assert any("DICTIONARY" in e for e in encodings["section"]), encodings
+    assert pd.read_parquet(tmp_path / "t.parquet").equals(frame)
+
+
+def test_staged_outputs_commit_together_or_not_at_all(tmp_path: Path) -> None:
+    first, second = tmp_path / "a.json", tmp_path / "b.json"
+    write_json({"old": 1}, first)
+    seen_inside: list[object] = []
+
+    def failing_batch() -> None:
+        with staged_outputs():
+            write_json({"new": 1}, first)
+            seen_inside.append(json.loads(first.read_text()))  # not yet moved
+            raise RuntimeError("a later output failed")
+
+    with pytest.raises(RuntimeError, match="later output"):
+        failing_batch()
+    assert seen_inside == [{"old": 1}]
+    assert json.loads(first.read_text()) == {"old": 1}
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.json"], "temporaries removed"
+    with staged_outputs():
+        write_json({"new": 1}, first)
+        write_json({"new": 2}, second)
+        assert not second.exists()
+    assert json.loads(first.read_text()) == {"new": 1}
+    assert json.loads(second.read_text()) == {"new": 2}
+
+
+def test_yaml_aliases_are_refused_at_once(tmp_path: Path) -> None:
+    laughs = ["a: &a ['lol','lol','lol','lol','lol','lol','lol','lol','lol']"]
+    for level in range(1, 10):
+        previous = chr(ord("a") + level - 1)
+        name = chr(ord("a") + level)
+        laughs.append(f"{name}: &{name} [{', '.join(['*' + previous] * 9)}]")
+    path = tmp_path / "laughs.yaml"
+    path.write_text("\n".join(laughs) + "\n", encoding="utf-8")
+    with pytest.raises(
+        DataError, match=r"laughs.yaml: YAML aliases are not accepted \(\*a at line 2\)"
+    ):
+        read_document(path, "track file")
+
+
+def test_documents_too_deep_or_with_huge_numbers_are_one_line_errors(tmp_path: Path) -> None:
+    deep_json = tmp_path / "deep.json"
+    deep_json.write_text("[" * 100_000 + "]" * 100_000, encoding="utf-8")
+    with pytest.raises(DataError, match=r"nested too deeply|nested more than"):
+        read_document(deep_json, "track file")
+    nested = tmp_path / "nested.yaml"
+    nested.write_text("x: " + "[" * 40 + "]" * 40 + "\n", encoding="utf-8")
+    with pytest.raises(DataError, match=f"nested more than {MAX_DOCUMENT_DEPTH} levels"):
+        read_document(nested, "track file")
+    huge = tmp_path / "huge.json"
+    huge.write_text('{"length_m": ' + "9" * 5000 + "}", encoding="utf-8")
+    with pytest.raises(DataError, match=r"huge.json: not valid JSON"):
+        read_document(huge, "track file")
+
+
+def test_shorten_keeps_messages_short_and_printable() -> None:
+    assert len(shorten("x" * 10_000)) <= 80
+    escaped = shorten("\x1b[2J\x00name")
+    assert "\x1b" not in escaped
+    assert "\x00" not in escaped
+    assert "\\x1b" in escaped
+    assert len(shorten(list(range(10**6)))) < 40
