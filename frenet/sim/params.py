@@ -7,6 +7,13 @@ same kind, which is converted: ``"17.5 MN/m"``, ``"60 deg"``, ``"469 kg"``, ``"2
 ``"62.6 km/h"``. Text parameters (``profiles``, ``method``, ``name``) take strings, and
 optional ones (``duration_s``, ``max_step_s``...) also ``null``/``none``.
 
+Units are case-sensitive and written as SI writes them: the prefix symbols are ``m``
+milli, ``k`` kilo, ``M`` mega (``"5 mN"`` is 0.005 N, ``"5 MN"`` 5e6 N; ``"5 ms"`` 0.005 s).
+The accepted spellings are exactly those of :data:`UNITS` (spaces, ``*``, ``·`` and
+``^`` are ignored, ``²`` is read as ``2``); any other, including SI spellings no parameter
+needs (``"Ms"``, ``"Mm"``) and wrong cases (``"KN/m"``, ``"MS"``, ``"hz"``), is refused with
+one line naming the key and the close accepted units.
+
 Parameter files are YAML (``.yaml``, ``.yml``) or JSON (``.json``) mappings of keys to
 values, optionally with ``preset: <name>``; :func:`write_params_file` writes one with the
 unit and the source of each value as a comment (YAML). Problems in a file are reported as
@@ -57,22 +64,36 @@ UNIT_SUFFIXES: dict[str, str] = {
     "_s": "s",
 }
 
-#: Canonical unit → accepted spellings (spaces, ``*``, ``·`` and ``^`` removed) and factors.
+#: Canonical unit → accepted spellings, case-sensitive, and their factors to that unit.
 UNITS: dict[str, dict[str, float]] = {
-    "N/m": {"n/m": 1.0, "kn/m": 1e3, "mn/m": 1e6, "n/mm": 1e3, "kn/mm": 1e6},
-    "N s/m": {"ns/m": 1.0, "kns/m": 1e3, "mns/m": 1e6, "ns/mm": 1e3},
-    "kg m2": {"kgm2": 1.0, "tm2": 1e3},
+    "N/m": {"N/m": 1.0, "mN/m": 1e-3, "kN/m": 1e3, "MN/m": 1e6, "N/mm": 1e3, "kN/mm": 1e6},
+    "N s/m": {"N s/m": 1.0, "mN s/m": 1e-3, "kN s/m": 1e3, "MN s/m": 1e6, "N s/mm": 1e3},
+    "kg m2": {"kg m2": 1.0, "t m2": 1e3},
     "m/s2": {"m/s2": 1.0},
     "rad/s": {"rad/s": 1.0, "deg/s": math.pi / 180.0},
-    "m/s": {"m/s": 1.0, "mps": 1.0, "km/h": 1.0 / 3.6, "kph": 1.0 / 3.6},
+    "m/s": {"m/s": 1.0, "km/h": 1.0 / 3.6, "mps": 1.0, "kph": 1.0 / 3.6},
     "rad": {"rad": 1.0, "deg": math.pi / 180.0, "°": math.pi / 180.0},
     "kg": {"kg": 1.0, "t": 1e3, "g": 1e-3},
-    "Hz": {"hz": 1.0, "khz": 1e3},
-    "N": {"n": 1.0, "kn": 1e3, "mn": 1e6},
+    "Hz": {"Hz": 1.0, "kHz": 1e3},
+    "N": {"N": 1.0, "mN": 1e-3, "kN": 1e3, "MN": 1e6},
     "m": {"m": 1.0, "mm": 1e-3, "cm": 1e-2, "km": 1e3, "in": 0.0254, "ft": 0.3048},
     "s": {"s": 1.0, "ms": 1e-3, "min": 60.0},
-    "": {"": 1.0},
+    "": {},
 }
+
+
+def _compact(unit: str) -> str:
+    """A unit spelling without spaces, ``*``, ``·`` and ``^``, with ``²`` as ``2``."""
+    return re.sub(r"[\s*·^]", "", unit).replace("²", "2")
+
+
+# Lookups derived from UNITS: compact spelling → factor per canonical unit, and the
+# compact spellings of every kind (to tell a unit of the wrong kind from an unknown one).
+_FACTORS: dict[str, dict[str, float]] = {
+    kind: {_compact(spelling): factor for spelling, factor in spellings.items()}
+    for kind, spellings in UNITS.items()
+}
+_KNOWN: frozenset[str] = frozenset(key for factors in _FACTORS.values() for key in factors)
 
 _NUMBER_UNIT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
 
@@ -157,37 +178,40 @@ class Parameter:
                 raise error(f"{where}: {value!r} is not a number (optionally with a unit)")
             number = float(match.group(1))
             unit = match.group(2)
-            key = re.sub(r"[\s*·^]", "", unit).replace("²", "2").lower()
-            table = {"": 1.0, **UNITS[self.unit]}
-            if key not in table:
-                accepted = ", ".join(repr(u) for u in self._spellings()) or "no unit"
-                kind = self.unit or "dimensionless"
-                raise error(
-                    f"{where}: unit {unit!r} does not fit a value in {kind} (accepted: {accepted})"
-                )
-            number *= table[key]
+            if unit:
+                number *= self._factor(unit, where, error)
         else:
             raise error(f"{where}: expected a number, got {type(value).__name__}")
         if not math.isfinite(number):
             raise error(f"{where}: must be finite, got {value!r}")
         return number
 
-    def _spellings(self) -> list[str]:
-        return {
-            "N/m": ["N/m", "kN/m", "MN/m", "N/mm", "kN/mm"],
-            "N s/m": ["N s/m", "kN s/m", "MN s/m", "N s/mm"],
-            "kg m2": ["kg m2", "t m2"],
-            "m/s2": ["m/s2"],
-            "rad/s": ["rad/s", "deg/s"],
-            "m/s": ["m/s", "km/h"],
-            "rad": ["rad", "deg"],
-            "kg": ["kg", "t", "g"],
-            "Hz": ["Hz", "kHz"],
-            "N": ["N", "kN", "MN"],
-            "m": ["m", "mm", "cm", "km", "in", "ft"],
-            "s": ["s", "ms", "min"],
-            "": [],
-        }[self.unit]
+    def _factor(self, unit: str, where: str, error: type[FrenetError]) -> float:
+        """Factor from ``unit`` to this parameter's canonical unit (module docstring)."""
+        key = _compact(unit)
+        factors = _FACTORS[self.unit]
+        if key in factors:
+            return factors[key]
+        spellings = list(UNITS[self.unit])
+        kind = self.unit or "dimensionless"
+        if key in _KNOWN:
+            accepted = ", ".join(repr(u) for u in spellings) or "no unit"
+            raise error(
+                f"{where}: unit {unit!r} does not fit a value in {kind} (accepted: {accepted})"
+            )
+        # Close: the same letters in another case, then similar spellings.
+        lowered: dict[str, list[str]] = {}
+        for spelling in spellings:
+            lowered.setdefault(_compact(spelling).lower(), []).append(spelling)
+        close = list(lowered.get(key.lower(), []))
+        case = "; units are case-sensitive: m milli, k kilo, M mega" if close else ""
+        for match in difflib.get_close_matches(key.lower(), lowered, n=3, cutoff=0.6):
+            close += [spelling for spelling in lowered[match] if spelling not in close]
+        listed = ", ".join(repr(u) for u in (close or spellings)) or "no unit"
+        which = "close accepted units" if close else "accepted"
+        raise error(
+            f"{where}: unknown unit {unit!r} for a value in {kind} ({which}: {listed}{case})"
+        )
 
 
 class ParameterTable:
@@ -309,10 +333,13 @@ def write_params_file(
 ) -> Path:
     """Write a preset's parameters as YAML (with units and sources) or JSON, atomically.
 
+    In YAML each value's comment gives its unit and source, and the default where
+    ``values`` changes it.
+
     Args:
         path: ``.yaml``/``.yml`` or ``.json`` file.
         table: The preset's parameters.
-        values: Values to write (default: the defaults); every key must be in ``table``.
+        values: Values to write, SI (others: the defaults); every key must be in ``table``.
 
     Returns:
         The path written.
@@ -336,6 +363,8 @@ def write_params_file(
         for name, parameter in table.parameters.items():
             unit = f"[{parameter.unit}] " if parameter.unit else ""
             comment = f"  # {unit}{parameter.source}".rstrip()
+            if chosen[name] != parameter.default:
+                comment += f" (default {_yaml_value(parameter.default)})"
             lines.append(f"{name}: {_yaml_value(chosen[name])}{comment}")
         text = "\n".join(lines) + "\n"
     else:

@@ -10,7 +10,14 @@ import pytest
 
 from frenet.errors import DataError, UsageError
 from frenet.sim import parameter_table, simulate, write_params
-from frenet.sim.params import parse_sets, read_params_file, unit_of
+from frenet.sim.params import (
+    UNIT_SUFFIXES,
+    UNITS,
+    Parameter,
+    parse_sets,
+    read_params_file,
+    unit_of,
+)
 
 THREE_PIECE = parameter_table("three-piece")
 
@@ -59,6 +66,70 @@ def test_values_with_units_are_converted_to_si(key: str, value: object, expected
         assert result == pytest.approx(expected, rel=1e-12)
     else:
         assert result == expected
+
+
+@pytest.mark.parametrize(
+    ("name", "value", "expected"),
+    [
+        # Pairs that differ only in case: the prefixes as SI writes them.
+        ("preload_N", "5 mN", 5e-3),
+        ("preload_N", "5 MN", 5e6),
+        ("preload_N", "5 kN", 5e3),
+        ("bearing_stiffness_n_per_m", "17.5 mN/m", 17.5e-3),
+        ("bearing_stiffness_n_per_m", "17.5 MN/m", 17.5e6),
+        ("duration_s", "5 ms", 5e-3),
+        ("duration_s", "5 s", 5.0),
+        ("wheelbase_m", "2591 mm", 2.591),
+        ("bearing_damping_ns_per_m", "1.75 mN s/m", 1.75e-3),
+        ("bearing_damping_ns_per_m", "1.75 MN·s/m", 1.75e6),
+    ],
+)
+def test_unit_prefixes_are_case_sensitive(name: str, value: str, expected: float) -> None:
+    result = Parameter(name, 1.0).coerce(value, name, UsageError)
+    assert result == pytest.approx(expected, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("item", "close"),
+    [
+        # SI spellings no parameter needs, and wrong cases: refused, never read as another.
+        ("duration_s=5 Ms", "'ms', 's'"),
+        ("duration_s=5 MS", "'ms', 's'"),
+        ("wheelbase_m=2 Mm", "'mm', 'm'"),
+        ("bearing_stiffness_n_per_m=17.5 KN/m", "'kN/m'"),
+        ("bearing_stiffness_n_per_m=17.5 mn/m", "'mN/m', 'MN/m'"),
+        ("sample_rate_hz=200 hz", "'Hz'"),
+        ("bolster_mass_kg=0.5 T", "'t'"),
+    ],
+)
+def test_wrong_case_units_are_refused_naming_close_ones(item: str, close: str) -> None:
+    key, _, value = item.partition("=")
+    unit = value.split()[1]
+    with pytest.raises(UsageError) as caught:
+        parse_sets(THREE_PIECE, [item])
+    message = str(caught.value)
+    assert message.startswith(f"--set: {key}: unknown unit {unit!r} for a value in ")
+    assert f"(close accepted units: {close}" in message
+    assert "units are case-sensitive: m milli, k kilo, M mega" in message
+    assert "\n" not in message
+
+
+def test_an_unknown_unit_lists_what_is_accepted() -> None:
+    with pytest.raises(UsageError, match=r"unknown unit 'furlong'.*accepted: 'm', 'mm', 'cm'"):
+        parse_sets(THREE_PIECE, ["wheelbase_m=3 furlong"])
+
+
+def test_the_unit_table_is_unambiguous() -> None:
+    """Every spelling (spaces, ·, ^ ignored) names one unit; every suffix's unit is in
+    the table and accepted as itself."""
+    seen: dict[str, str] = {}
+    for canonical, spellings in UNITS.items():
+        for spelling in spellings:
+            compact = spelling.replace(" ", "")
+            assert compact not in seen, (spelling, seen.get(compact), canonical)
+            seen[compact] = canonical
+    for canonical in UNIT_SUFFIXES.values():
+        assert UNITS[canonical][canonical] == 1.0
 
 
 @pytest.mark.parametrize(
@@ -118,6 +189,9 @@ def test_a_variant_file_changes_the_run(tmp_path: Path) -> None:
          "did you mean 'bolster_mass_kg'\\?"),
         ("unit.yaml", "bearing_stiffness_n_per_m: 17.5 MN\n",
          "unit.yaml: bearing_stiffness_n_per_m: unit 'MN' does not fit a value in N/m"),
+        ("case.yaml", "bearing_stiffness_n_per_m: 17.5 Mn/m\n",
+         "case.yaml: bearing_stiffness_n_per_m: unknown unit 'Mn/m' for a value in N/m "
+         "\\(close accepted units: 'mN/m', 'MN/m'"),
         ("mass.yaml", "side_frame_mass_kg: -469\n",
          "mass.yaml: side_frame_mass_kg: must be greater than 0, got -469"),
         ("mass.json", '{"bolster_mass_kg": "-0.5 t"}',
