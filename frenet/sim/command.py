@@ -7,8 +7,9 @@ Outputs by suffix: ``.mcap`` (ROS 2 CDR Odometry and AccelStamped on ``/<body>/o
 ``/<body>/accel``, with the masses and the track as frenet metadata, so that
 ``frenet analyze OUT.mcap`` needs no options), ``.csv`` (one file, masses but no track),
 ``.bag`` (ROS 1), or a directory (a ROS 2 bag; an existing directory is replaced only if
-it is a ROS 2 bag or empty). :func:`write_params` writes a preset's parameters to a file
-to edit and pass back with ``--params``.
+it is a ROS 2 bag or empty). :func:`write_params` writes the parameters a run would use
+(the preset's, with the same ``--params``, ``--set`` and ``--rate`` applied) to a file to
+edit and pass back with ``--params``.
 
 With ``spawn``/``connect`` (or ``live_rrd``) the run streams while it integrates: after
 each accepted step a throttled :class:`frenet.rerun_bridge.LiveLogger` logs every body's
@@ -20,12 +21,15 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from frenet.errors import UsageError
 from frenet.trajectory import Recording
+
+if TYPE_CHECKING:
+    from frenet.sim.params import ParameterTable
 
 __all__ = ["OUTPUT_SUFFIXES", "live_sample", "run_simulate", "summary_lines", "write_params"]
 
@@ -150,6 +154,22 @@ def _positive(value: float | None, option: str, unit: str) -> float | None:
     return float(value)
 
 
+def _run_values(
+    table: ParameterTable, sets: Sequence[str], params: Path | None, rate_hz: float | None
+) -> dict[str, Any]:
+    """The overrides of a run in SI: the parameter file, then ``sets``, then the rate."""
+    from frenet.sim.params import parse_sets, read_params_file
+
+    values: dict[str, Any] = {}
+    if params is not None:
+        values.update(read_params_file(params, table))
+    values.update(parse_sets(table, sets))
+    rate = _positive(rate_hz, "--rate", "Hz")
+    if rate is not None:
+        values["sample_rate_hz"] = rate
+    return values
+
+
 def run_simulate(
     preset: str,
     *,
@@ -189,18 +209,10 @@ def run_simulate(
         DataError: For a bad parameter file (one line naming the file and the key).
     """
     from frenet.progress import progress_bar
-    from frenet.sim.params import parse_sets, read_params_file
     from frenet.sim.run import DEFAULT_SPEEDS_MPS, parameter_table, simulate
     from frenet.track import resolve_track
 
-    table = parameter_table(preset)
-    values: dict[str, Any] = {}
-    if params is not None:
-        values.update(read_params_file(params, table))
-    values.update(parse_sets(table, sets))
-    rate = _positive(rate_hz, "--rate", "Hz")
-    if rate is not None:
-        values["sample_rate_hz"] = rate
+    values = _run_values(parameter_table(preset), sets, params, rate_hz)
     speed_mps = _positive(speed, "--speed", "m/s")
     speed_mps = DEFAULT_SPEEDS_MPS[preset] if speed_mps is None else speed_mps
     track_model = resolve_track(track or "seed-300m")
@@ -239,24 +251,40 @@ def run_simulate(
     return recording
 
 
-def write_params(preset: str, path: Path) -> Path:
-    """Write a preset's parameters (defaults, units, sources) to a YAML or JSON file.
+def write_params(
+    preset: str,
+    path: Path,
+    *,
+    sets: Sequence[str] = (),
+    params: Path | None = None,
+    rate_hz: float | None = None,
+) -> Path:
+    """Write the parameters a run would use (values, units, sources) to a YAML or JSON file.
+
+    The values are those :func:`run_simulate` with the same ``sets``, ``params`` and
+    ``rate_hz`` runs with: the preset's defaults, then the file, then the ``sets``, then
+    the rate; passing the file back as ``params`` gives the same run.
 
     Args:
         preset: Simulation preset name, e.g. ``"y25"``.
         path: Target file, ``.yaml``, ``.yml`` or ``.json``.
+        sets: ``KEY=VALUE`` overrides (values in SI or ``"<number> <unit>"``).
+        params: A YAML or JSON parameter file (applied before ``sets``).
+        rate_hz: Recording rate in Hz (``sample_rate_hz``; default: as set).
 
     Returns:
         The path written.
 
     Raises:
-        UsageError: For an unknown preset, a suffix other than .yaml/.yml/.json or a
-            missing directory.
+        UsageError: For an unknown preset, a bad ``--set`` item or rate, a suffix other
+            than .yaml/.yml/.json or a missing directory.
+        DataError: For a bad parameter file (one line naming the file and the key).
     """
     from frenet.sim.params import write_params_file
     from frenet.sim.run import parameter_table
 
-    return write_params_file(path, parameter_table(preset))
+    table = parameter_table(preset)
+    return write_params_file(path, table, _run_values(table, sets, params, rate_hz))
 
 
 def summary_lines(recording: Recording) -> list[str]:

@@ -13,6 +13,7 @@ import ingest
 from frenet.errors import DataError, UsageError
 from frenet.sim import run_simulate, simulate, write_params
 from frenet.sim.command import live_sample, summary_lines
+from frenet.sim.params import read_params_file
 from frenet.sim.run import parameter_table
 
 SHORT = ("duration_s=0.5",)
@@ -111,6 +112,39 @@ def test_params_file_then_sets_then_rate(tmp_path: Path) -> None:
     assert meta["source"] == "sim:three-piece?speed=12&track=seed-300m"
 
 
+@pytest.mark.parametrize("suffix", [".yaml", ".json"])
+def test_written_parameters_are_those_of_the_run(tmp_path: Path, suffix: str) -> None:
+    """write_params (``frenet simulate PRESET --params F --set K=V --rate R --write-params
+    OUT``) writes what that run would use, and OUT passed back as ``--params`` gives the
+    same run."""
+    variant = tmp_path / "variant.yaml"
+    variant.write_text("preset: three-piece\nbolster_mass_kg: 0.55 t\nwedge_friction: 0.3\n")
+    sets = ["wedge_friction=0.4", "duration_s=0.3", "bearing_stiffness_n_per_m=20 MN/m"]
+    options = {"params": variant, "sets": sets, "rate_hz": 100.0}
+    written = write_params("three-piece", tmp_path / f"run{suffix}", **options)
+    table = parameter_table("three-piece")
+    assert read_params_file(written, table) == {
+        **table.defaults(),
+        "bolster_mass_kg": 550.0,
+        "wedge_friction": 0.4,
+        "duration_s": 0.3,
+        "bearing_stiffness_n_per_m": 2e7,
+        "sample_rate_hz": 100.0,
+    }
+    if suffix == ".yaml":
+        text = written.read_text()
+        assert "bearing_stiffness_n_per_m: 20000000.0  # [N/m] seed 8.1 (default 17500000.0)" in (
+            text
+        )
+        assert "bearing_damping_ns_per_m: 175000.0  # [N s/m] seed 8.1\n" in text
+    direct = run_simulate("three-piece", progress=False, **options)
+    again = run_simulate("three-piece", params=written, progress=False)
+    assert again.metadata["parameters"] == direct.metadata["parameters"]
+    assert again.metadata["options"] == direct.metadata["options"]
+    assert again["bolster"].mass == 550.0
+    assert again["bolster"].position == pytest.approx(direct["bolster"].position, abs=0.0)
+
+
 def test_free_wheelset_presets_take_the_same_options(tmp_path: Path) -> None:
     recording = run_simulate(
         "wheelset", sets=["duration_s=1", "mass_kg=1.6 t"], out=tmp_path / "ws.mcap"
@@ -121,31 +155,55 @@ def test_free_wheelset_presets_take_the_same_options(tmp_path: Path) -> None:
 
 
 def test_live_stream_to_an_rrd_file(tmp_path: Path) -> None:
-    """Streaming while simulating (issue 7): positions and series of every body reach the
-    .rrd file; the throttle keeps the logger's own share of the wall time near its 10 %
-    budget, far under the 20 % allowed (benchmarks/simulate.py --live measures the whole
-    slow-down)."""
+    """Streaming while simulating (issue 7): every body's position and series reach the
+    .rrd file, and the throttle keeps what it guarantees whatever the machine's speed
+    (benchmarks/simulate.py --live measures the slow-down): it is asked at every
+    integration step, the first ask is granted, grants are at least 1/rate apart, and the
+    time spent logging exceeds its budget (10 % of the wall time) by at most one log."""
+    from rrd_chunks import read_chunks, rows
+
     from frenet.rerun_bridge import LiveLogger, Throttle
 
     path = tmp_path / "live.rrd"
-    run_simulate("three-piece", sets=("duration_s=3",), live_rrd=path, progress=False)
-    assert path.stat().st_size > 10_000
+    recording = run_simulate("three-piece", sets=("duration_s=3",), live_rrd=path, progress=False)
+    chunks = read_chunks(path)
+    for body in recording.names:
+        assert rows(chunks[f"/world/bodies/{body}/position"]) >= 1, body
+        for series in ("lateral_offset_m", "yaw_rad"):
+            assert rows(chunks[f"/series/{body}/{series}"]) >= 1, (body, series)
+    for side in ("left", "right"):
+        assert rows(chunks[f"/series/wheelset_front/flange_gap_{side}_m"]) >= 1
+
+    class Recorded(Throttle):
+        """A throttle that also records the cost of every log it allowed."""
+
+        def __init__(self, max_rate_hz: float, max_overhead: float) -> None:
+            super().__init__(max_rate_hz, max_overhead)
+            self.costs: list[float] = []
+
+        def spent(self, seconds: float) -> None:
+            self.costs.append(seconds)
+            super().spent(seconds)
+
     models: list = []
-    # A fast rate cap, so that the 10 % budget is what limits the logging.
-    throttle = Throttle(max_rate_hz=2000.0, max_overhead=0.1)
+    steps = 0
+    throttle = Recorded(max_rate_hz=2000.0, max_overhead=0.1)
     with LiveLogger.open(path=tmp_path / "again.rrd", throttle=throttle) as live:
         start = time.perf_counter()
 
         def on_step(t: float, state: np.ndarray) -> None:
+            nonlocal steps
+            steps += 1
             if models and live.due():
                 positions, series = live_sample(models[0], t, state)
                 live.log(t, positions, series)
 
         simulate("y25", duration_s=3.0, on_step=on_step, model_hook=models.append)
         wall = time.perf_counter() - start
-        assert live.samples_logged > 20
-        assert throttle.refused > 0
-        assert throttle.spent_s < 0.2 * wall
+    assert throttle.granted + throttle.refused == steps > 0
+    assert live.samples_logged == throttle.granted == len(throttle.costs) >= 1
+    assert throttle.granted <= 1 + wall * 2000.0
+    assert throttle.spent_s <= 0.1 * wall + max(throttle.costs)
 
 
 def test_live_sample_places_the_bodies_on_the_track() -> None:
