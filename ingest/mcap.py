@@ -30,7 +30,7 @@ import json
 import mmap
 import struct
 import zlib
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from io import BytesIO
 from pathlib import Path
@@ -38,21 +38,22 @@ from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
+from mcap.decoder import DecoderFactory
+from mcap.records import Schema
 from numpy.typing import NDArray
 
 from frenet.errors import DataError
 from frenet.trajectory import Recording
 from ingest.cdr_fast import LAYOUTS, Columns, ColumnsBuilder, decode_bulk, windows
 from ingest.messages import (
-    TimeSource,
     TopicInfo,
     assemble_recording,
-    check_selection,
     extract_columns,
     kind_of,
     normalize_type,
 )
 from ingest.metadata import FrenetMetadata, from_mcap
+from ingest.options import ReadOptions
 
 __all__ = [
     "JsonDecoderFactory",
@@ -80,15 +81,16 @@ def _namespace(value: Any) -> Any:
     return SimpleNamespace(**value)
 
 
-class JsonDecoderFactory:
+class JsonDecoderFactory(DecoderFactory):
     """Decoder factory for ``json`` messages (Foxglove JSON schemas).
 
     Returns a decoder giving nested ``SimpleNamespace`` objects, so the decoded
-    messages are read by attribute like the other encodings. Follows the
-    ``mcap.decoder.DecoderFactory`` protocol.
+    messages are read by attribute like the other encodings.
     """
 
-    def decoder_for(self, message_encoding: str, schema: Any) -> Callable[[bytes], Any] | None:
+    def decoder_for(
+        self, message_encoding: str, schema: Schema | None
+    ) -> Callable[[bytes], Any] | None:
         """Return a decoder for ``json`` messages, or None for other encodings.
 
         Args:
@@ -107,10 +109,12 @@ class JsonDecoderFactory:
         return decode
 
 
-class Ros1DecoderFactory:
+class Ros1DecoderFactory(DecoderFactory):
     """Decoder factory for ``ros1`` messages with ``ros1msg`` schemas, using rosbags."""
 
-    def decoder_for(self, message_encoding: str, schema: Any) -> Callable[[bytes], Any] | None:
+    def decoder_for(
+        self, message_encoding: str, schema: Schema | None
+    ) -> Callable[[bytes], Any] | None:
         """Return a decoder for ROS 1 messages, or None for other encodings.
 
         Args:
@@ -135,7 +139,7 @@ class Ros1DecoderFactory:
         return decode
 
 
-def _decoder_factories() -> list[Any]:
+def _decoder_factories() -> list[DecoderFactory]:
     from mcap_protobuf.decoder import DecoderFactory as ProtobufDecoderFactory
     from mcap_ros2.decoder import DecoderFactory as Ros2DecoderFactory
 
@@ -672,7 +676,7 @@ def topic_columns(
     bulk_parts = 0
     slow: list[tuple[int, Any]] = []
     decoders: dict[int, Callable[[bytes], Any]] = {}
-    factories: list[Any] | None = None
+    factories: list[DecoderFactory] | None = None
     for buf, channel_id, starts, lengths, log_ns in source.batches(list(channel_of)):
         channel = channel_of[channel_id]
         if fast and layout is not None and channel.message_encoding in ("cdr", "ros1"):
@@ -711,7 +715,7 @@ def topic_columns(
 
 
 def _decoder(
-    factories: Sequence[Any], channel: Any, source: McapFile, where: str
+    factories: Sequence[DecoderFactory], channel: Any, source: McapFile, where: str
 ) -> Callable[[bytes], Any]:
     schema = source.schemas.get(channel.schema_id)
     for factory in factories:
@@ -721,7 +725,7 @@ def _decoder(
             name = schema.name if schema is not None else "?"
             raise DataError(f"{where}: schema {name} cannot be parsed ({exc})") from None
         if decoder is not None:
-            return decoder  # type: ignore[no-any-return]
+            return decoder
     raise DataError(f"{where}: no decoder for message encoding {channel.message_encoding!r}")
 
 
@@ -729,30 +733,17 @@ def _decoder(
 
 
 def read_mcap(
-    path: Path | str,
-    *,
-    topics: str | Sequence[str] | None = None,
-    bodies: Mapping[str, str] | None = None,
-    time: TimeSource = "header",
-    fast: bool = True,
-    enu_origin: tuple[float, float, float] | None = None,
-    accel_pairs: Mapping[str, str] | None = None,
-    **unknown: Any,
+    path: Path | str, *, options: ReadOptions | None = None, **keywords: Any
 ) -> Recording:
     """Read an MCAP file into a Recording.
 
     Args:
         path: The ``.mcap`` file.
-        topics: Topic selectors to read, e.g. ``["/pose", "/tf:odom->base_link",
-            "/poses:0"]``; default every usable topic.
-        bodies: Body name -> topic selector (``--body NAME=TOPIC``).
-        time: ``"header"`` (header stamp, default) or ``"log"`` (log time).
-        fast: Use the bulk CDR/ROS 1 path where it applies.
-        enu_origin: (latitude°, longitude°, altitude m) for NavSatFix/LocationFix
-            topics; default the first fix.
-        accel_pairs: Accel topic -> pose topic or body name (see
-            :func:`ingest.messages.assemble_recording` for the default rule).
-        **unknown: Any other option is a usage error.
+        options: What to read and how (:class:`ingest.options.ReadOptions`); default
+            every usable topic, header time, bulk path.
+        **keywords: Fields of :class:`~ingest.options.ReadOptions` (``topics``,
+            ``bodies``, ``time``, ``fast``, ``enu_origin``, ``accel_pairs``),
+            overriding ``options``; any other keyword is a usage error.
 
     Returns:
         The recording; ``metadata`` has ``source``, ``format`` (``"mcap"``),
@@ -767,7 +758,7 @@ def read_mcap(
 
     from frenet.errors import DataWarning
 
-    selected = check_selection("read_mcap", topics, bodies, unknown)
+    chosen = ReadOptions.of("read_mcap", options, **keywords)
     path = Path(path)
     where = str(path)
     with McapFile.open(path) as source:
@@ -785,13 +776,15 @@ def read_mcap(
         catalog = source.catalog(where)
         recording = assemble_recording(
             catalog,
-            lambda topic: topic_columns(source, topic, fast=fast, where=f"{where}, topic {topic}"),
+            lambda topic: topic_columns(
+                source, topic, fast=chosen.fast, where=f"{where}, topic {topic}"
+            ),
             where=where,
-            topics=selected,
-            bodies=bodies,
-            time=time,
-            enu_origin=enu_origin,
-            accel_pairs=accel_pairs,
+            topics=chosen.selectors,
+            bodies=chosen.bodies,
+            time=chosen.time,
+            enu_origin=chosen.enu_origin,
+            accel_pairs=chosen.accel_pairs,
             frenet=frenet,
             truncated=source.truncated_at is not None,
             metadata={

@@ -23,7 +23,7 @@ of a ROS 1 bag.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -32,15 +32,9 @@ import numpy as np
 from frenet.errors import DataError
 from frenet.trajectory import Recording
 from ingest.cdr_fast import LAYOUTS, Columns, concat_columns, decode_bulk
-from ingest.messages import (
-    TimeSource,
-    TopicInfo,
-    assemble_recording,
-    check_selection,
-    extract_columns,
-    normalize_type,
-)
+from ingest.messages import TopicInfo, assemble_recording, extract_columns, normalize_type
 from ingest.metadata import BAG_TOPIC, FrenetMetadata, from_json_text
+from ingest.options import ReadOptions
 
 __all__ = ["BagSource", "read_bag"]
 
@@ -266,29 +260,16 @@ def _reason(exc: BaseException) -> str:
     return text
 
 
-def read_bag(
-    path: Path | str,
-    *,
-    topics: str | Sequence[str] | None = None,
-    bodies: Mapping[str, str] | None = None,
-    time: TimeSource = "header",
-    fast: bool = True,
-    enu_origin: tuple[float, float, float] | None = None,
-    accel_pairs: Mapping[str, str] | None = None,
-    **unknown: Any,
-) -> Recording:
+def read_bag(path: Path | str, *, options: ReadOptions | None = None, **keywords: Any) -> Recording:
     """Read a ROS 1 bag, a ROS 2 bag directory or a ``.db3`` file into a Recording.
 
     Args:
         path: The bag.
-        topics: Topic selectors to read (``"/pose"``, ``"/tf:odom->base_link"``);
-            default every usable topic.
-        bodies: Body name -> topic selector (``--body NAME=TOPIC``).
-        time: ``"header"`` (header stamp, default) or ``"log"`` (bag time stamp).
-        fast: Use the bulk path for fixed-layout types.
-        enu_origin: (latitude°, longitude°, altitude m) for NavSatFix topics.
-        accel_pairs: Accel topic -> pose topic or body name.
-        **unknown: Any other option is a usage error.
+        options: What to read and how (:class:`ingest.options.ReadOptions`); default
+            every usable topic, header time, bulk path.
+        **keywords: Fields of :class:`~ingest.options.ReadOptions` (``topics``,
+            ``bodies``, ``time``, ``fast``, ``enu_origin``, ``accel_pairs``),
+            overriding ``options``; any other keyword is a usage error.
 
     Returns:
         The recording; ``metadata["format"]`` is ``"ros1-bag"``, ``"ros2-bag"`` or
@@ -299,19 +280,19 @@ def read_bag(
             ``metadata.yaml`` or a message type without a definition.
         UsageError: For an unknown option, a malformed selector or time source.
     """
-    selected = check_selection("read_bag", topics, bodies, unknown)
+    chosen = ReadOptions.of("read_bag", options, **keywords)
     path = Path(path)
     with BagSource(path) as source:
         fmt = "ros2-bag" if path.is_dir() else ("ros2-db3" if source.is_ros2 else "ros1-bag")
         recording = assemble_recording(
             source.catalog(),
-            lambda topic: source.columns(topic, fast=fast),
+            lambda topic: source.columns(topic, fast=chosen.fast),
             where=source.where,
-            topics=selected,
-            bodies=bodies,
-            time=time,
-            enu_origin=enu_origin,
-            accel_pairs=accel_pairs,
+            topics=chosen.selectors,
+            bodies=chosen.bodies,
+            time=chosen.time,
+            enu_origin=chosen.enu_origin,
+            accel_pairs=chosen.accel_pairs,
             frenet=source.frenet_metadata(),
             metadata={"format": fmt},
         )
