@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -111,33 +112,25 @@ def test_mcap_without_summary_is_scanned(tmp_path: Path) -> None:
     assert topics["/wheelset/odom"].span_s == pytest.approx(4.99, abs=1e-12)
 
 
-def test_tf_pairs_and_unreadable_topics(tmp_path: Path) -> None:
-    from mcap_ros2.writer import Writer
-    from rosbags.typesys import Stores, get_typestore
-
-    store = get_typestore(Stores.ROS2_HUMBLE)
-    path = tmp_path / "tf.mcap"
-    with path.open("wb") as handle:
-        writer = Writer(handle)
-        tf_text, _ = store.generate_msgdef("tf2_msgs/msg/TFMessage", ros_version=2)
-        tf_schema = writer.register_msgdef("tf2_msgs/msg/TFMessage", tf_text)
-        str_text, _ = store.generate_msgdef("std_msgs/msg/String", ros_version=2)
-        str_schema = writer.register_msgdef("std_msgs/msg/String", str_text)
-        for i in range(3):
-            transforms = [
-                {
-                    "header": {"stamp": {"sec": 1, "nanosec": i}, "frame_id": parent},
-                    "child_frame_id": child,
-                    "transform": {
-                        "translation": {"x": 0.0, "y": 0.0, "z": 0.0},
-                        "rotation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0},
-                    },
-                }
-                for parent, child in (("odom", "base_link"), ("map", "odom"))
-            ]
-            writer.write_message("/tf", tf_schema, {"transforms": transforms}, log_time=i)
-            writer.write_message("/chatter", str_schema, {"data": "hi"}, log_time=i)
-        writer.finish()
+def test_tf_pairs_and_unreadable_topics(mcap_files: Any) -> None:
+    messages: list[tuple[str, dict[str, Any], int]] = []
+    for i in range(8):
+        transforms = [
+            {
+                "header": {"stamp": {"sec": 1, "nanosec": i}, "frame_id": parent},
+                "child_frame_id": child,
+                "transform": {
+                    "translation": {"x": 0.0, "y": 0.0, "z": 0.0},
+                    "rotation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0},
+                },
+            }
+            for parent, child in (("odom", "base_link"), ("map", "odom"))
+        ]
+        messages.append(("/tf", {"transforms": transforms}, i))
+        messages.append(("/chatter", {"_type": "std_msgs/msg/String", "data": "hi"}, i))
+    path = mcap_files.ros2(
+        "tf.mcap", "tf2_msgs/msg/TFMessage", messages, extra_types=["std_msgs/msg/String"]
+    )
     topics = {t.topic: t for t in inspect_path(path).topics}
     assert topics["/tf"].pairs == ("map->odom", "odom->base_link")
     assert topics["/tf"].note == "one body per transform; select /tf:PARENT->CHILD"

@@ -1,7 +1,8 @@
 """MCAP reader: message types, selection, time, metadata and bad input.
 
-Files are written into tmp_path with the real writers: mcap's own ROS 2 writer
-(independent of ours) for message-type tests, ingest.writers for round trips.
+Files are written into tmp_path with the real writers: mcap's own (independent of
+ours, the mcap_files fixture of conftest.py) for message-type tests, ingest.writers
+for round trips.
 """
 
 from __future__ import annotations
@@ -21,32 +22,6 @@ from ingest.mcap import McapFile, read_mcap
 from ingest.writers import write_mcap
 
 START_NS = 1_700_000_000_000_000_000
-
-
-def ros2_file(
-    path: Path,
-    type_name: str,
-    messages: Sequence[tuple[str, dict[str, Any], int]],
-    *,
-    extra_types: Sequence[str] = (),
-    chunk_size: int = 1024 * 1024,
-) -> Path:
-    """Write (topic, message dict, log time) triples with mcap's ROS 2 writer."""
-    from mcap_ros2.writer import Writer
-    from rosbags.typesys import Stores, get_typestore
-
-    store = get_typestore(Stores.ROS2_HUMBLE)
-    with path.open("wb") as handle:
-        writer = Writer(handle, chunk_size=chunk_size)
-        schemas = {}
-        for name in (type_name, *extra_types):
-            text, _ = store.generate_msgdef(name, ros_version=2)
-            schemas[name] = writer.register_msgdef(name, text)
-        for topic, message, log_time in messages:
-            schema = schemas[message.pop("_type", type_name)]
-            writer.write_message(topic, schema, message, log_time=log_time)
-        writer.finish()
-    return path
 
 
 def stamp(ns: int) -> dict[str, int]:
@@ -128,10 +103,10 @@ def one_line(excinfo: pytest.ExceptionInfo[BaseException]) -> str:
 )
 @pytest.mark.parametrize("fast", [True, False])
 def test_pose_like_types_give_exact_positions_and_times(
-    tmp_path: Path, type_name: str, make: Any, has_orientation: bool, fast: bool
+    mcap_files: Any, type_name: str, make: Any, has_orientation: bool, fast: bool
 ) -> None:
     ns, xyz = helix()
-    path = ros2_file(tmp_path / "a.mcap", type_name, pose_messages("/body", ns, xyz, make))
+    path = mcap_files.ros2("a.mcap", type_name, pose_messages("/body", ns, xyz, make))
     recording = read_mcap(path, fast=fast)
     body = recording["body"]
     np.testing.assert_array_equal(body.position, xyz)
@@ -146,7 +121,7 @@ def test_pose_like_types_give_exact_positions_and_times(
     assert recording.metadata["topics"] == ["/body"]
 
 
-def test_odometry_twist_is_rotated_from_child_frame_into_world(tmp_path: Path) -> None:
+def test_odometry_twist_is_rotated_from_child_frame_into_world(mcap_files: Any) -> None:
     # Body yawed +90°: body x is world y, so a forward twist of 2 m/s is world (0, 2, 0).
     yaw = np.pi / 2
     q = (0.0, 0.0, np.sin(yaw / 2), np.cos(yaw / 2))
@@ -167,7 +142,7 @@ def test_odometry_twist_is_rotated_from_child_frame_into_world(tmp_path: Path) -
         )
         for s, p in zip(ns, xyz, strict=True)
     ]
-    path = ros2_file(tmp_path / "o.mcap", "nav_msgs/msg/Odometry", messages)
+    path = mcap_files.ros2("o.mcap", "nav_msgs/msg/Odometry", messages)
     for fast in (True, False):
         body = read_mcap(path, fast=fast)["odom"]
         assert body.velocity is not None
@@ -176,7 +151,7 @@ def test_odometry_twist_is_rotated_from_child_frame_into_world(tmp_path: Path) -
         np.testing.assert_array_equal(body.position, xyz)
 
 
-def test_tf_keeps_every_transform_of_multi_transform_messages(tmp_path: Path) -> None:
+def test_tf_keeps_every_transform_of_multi_transform_messages(mcap_files: Any) -> None:
     ns, xyz = helix(20)
     messages = [
         (
@@ -191,7 +166,7 @@ def test_tf_keeps_every_transform_of_multi_transform_messages(tmp_path: Path) ->
         )
         for s, p in zip(ns, xyz, strict=True)
     ]
-    path = ros2_file(tmp_path / "tf.mcap", "tf2_msgs/msg/TFMessage", messages)
+    path = mcap_files.ros2("tf.mcap", "tf2_msgs/msg/TFMessage", messages)
     every = read_mcap(path)
     assert sorted(every.names) == ["base_link", "odom"]
     np.testing.assert_array_equal(every["base_link"].position, xyz)
@@ -203,13 +178,13 @@ def test_tf_keeps_every_transform_of_multi_transform_messages(tmp_path: Path) ->
     np.testing.assert_array_equal(picked["odom"].position, xyz + 10.0)
 
 
-def test_tf_unknown_pair_lists_pairs_present(tmp_path: Path) -> None:
+def test_tf_unknown_pair_lists_pairs_present(mcap_files: Any) -> None:
     ns, xyz = helix(3)
     messages = [
         ("/tf", {"transforms": [transform(int(s), "odom", "base_link", p)]}, int(s))
         for s, p in zip(ns, xyz, strict=True)
     ]
-    path = ros2_file(tmp_path / "tf.mcap", "tf2_msgs/msg/TFMessage", messages)
+    path = mcap_files.ros2("tf.mcap", "tf2_msgs/msg/TFMessage", messages)
     with pytest.raises(DataError) as excinfo:
         read_mcap(path, topics=["/tf:world->base_link"])
     assert one_line(excinfo) == (
@@ -217,7 +192,7 @@ def test_tf_unknown_pair_lists_pairs_present(tmp_path: Path) -> None:
     )
 
 
-def test_single_transform_tf_fast_path_matches_reference(tmp_path: Path) -> None:
+def test_single_transform_tf_fast_path_matches_reference(mcap_files: Any) -> None:
     ns, xyz = helix(30)
     messages = [
         (
@@ -227,7 +202,7 @@ def test_single_transform_tf_fast_path_matches_reference(tmp_path: Path) -> None
         )
         for i, (s, p) in enumerate(zip(ns, xyz, strict=True))
     ]
-    path = ros2_file(tmp_path / "tf.mcap", "tf2_msgs/msg/TFMessage", messages)
+    path = mcap_files.ros2("tf.mcap", "tf2_msgs/msg/TFMessage", messages)
     fast = read_mcap(path)
     slow = read_mcap(path, fast=False)
     assert sorted(fast.names) == ["arm", "base_link"]
@@ -237,7 +212,7 @@ def test_single_transform_tf_fast_path_matches_reference(tmp_path: Path) -> None
     np.testing.assert_array_equal(fast["arm"].position, xyz[::2])
 
 
-def test_accel_topic_pairs_with_pose_topic_in_same_namespace(tmp_path: Path) -> None:
+def test_accel_topic_pairs_with_pose_topic_in_same_namespace(mcap_files: Any) -> None:
     ns, xyz = helix(10)
     accel = np.column_stack([np.arange(10.0), np.zeros(10), np.ones(10)])
     messages = pose_messages(
@@ -258,8 +233,8 @@ def test_accel_topic_pairs_with_pose_topic_in_same_namespace(tmp_path: Path) -> 
     messages += pose_messages(
         "/other/pose", ns, xyz + 1, lambda s, p: {"header": header(s), "pose": pose(p)}
     )
-    path = ros2_file(
-        tmp_path / "a.mcap",
+    path = mcap_files.ros2(
+        "a.mcap",
         "geometry_msgs/msg/PoseStamped",
         messages,
         extra_types=["geometry_msgs/msg/AccelStamped"],
@@ -359,13 +334,13 @@ def test_metadata_track_and_masses_from_attachment(tmp_path: Path) -> None:
     assert recording["wheelset"].mass == 1568.0
 
 
-def test_time_log_uses_log_time(tmp_path: Path) -> None:
+def test_time_log_uses_log_time(mcap_files: Any) -> None:
     ns, xyz = helix(10)
     messages = [
         ("/p", {"header": header(int(s)), "pose": pose(p)}, int(s) + 3_000_000 * i)
         for i, (s, p) in enumerate(zip(ns, xyz, strict=True))
     ]
-    path = ros2_file(tmp_path / "t.mcap", "geometry_msgs/msg/PoseStamped", messages)
+    path = mcap_files.ros2("t.mcap", "geometry_msgs/msg/PoseStamped", messages)
     body = read_mcap(path, time="log")["p"]
     np.testing.assert_array_equal(body.t, np.arange(10) * 13_000_000 / 1e9)
     assert body.metadata["time_source"] == "log"
@@ -373,14 +348,14 @@ def test_time_log_uses_log_time(tmp_path: Path) -> None:
         read_mcap(path, time="receive")  # type: ignore[arg-type]
 
 
-def test_unsorted_and_duplicate_stamps_are_repaired_and_reported(tmp_path: Path) -> None:
+def test_unsorted_and_duplicate_stamps_are_repaired_and_reported(mcap_files: Any) -> None:
     ns, xyz = helix(10)
     order = [0, 1, 2, 5, 3, 4, 6, 7, 7, 8, 9]
     messages = [
         ("/p", {"header": header(int(ns[i])), "pose": pose(xyz[i])}, START_NS + k)
         for k, i in enumerate(order)
     ]
-    path = ros2_file(tmp_path / "t.mcap", "geometry_msgs/msg/PoseStamped", messages)
+    path = mcap_files.ros2("t.mcap", "geometry_msgs/msg/PoseStamped", messages)
     with pytest.warns(DataWarning) as record:
         body = read_mcap(path)["p"]
     texts = [str(w.message) for w in record]
@@ -390,11 +365,11 @@ def test_unsorted_and_duplicate_stamps_are_repaired_and_reported(tmp_path: Path)
     assert body.metadata["time_report"]["duplicates_dropped"] == 1
 
 
-def test_conflicting_duplicate_stamp_fails(tmp_path: Path) -> None:
+def test_conflicting_duplicate_stamp_fails(mcap_files: Any) -> None:
     ns, xyz = helix(3)
     messages = pose_messages("/p", ns, xyz, lambda s, p: {"header": header(s), "pose": pose(p)})
     messages.append(("/p", {"header": header(int(ns[1])), "pose": pose(xyz[1] + 1.0)}, START_NS))
-    path = ros2_file(tmp_path / "t.mcap", "geometry_msgs/msg/PoseStamped", messages)
+    path = mcap_files.ros2("t.mcap", "geometry_msgs/msg/PoseStamped", messages)
     with pytest.raises(DataError) as excinfo:
         read_mcap(path)
     message = one_line(excinfo)
@@ -402,7 +377,7 @@ def test_conflicting_duplicate_stamp_fails(tmp_path: Path) -> None:
     assert message.endswith(" but their position values differ")
 
 
-def test_changing_frame_id_warns_once_with_counts(tmp_path: Path) -> None:
+def test_changing_frame_id_warns_once_with_counts(mcap_files: Any) -> None:
     ns, xyz = helix(5)
     messages = pose_messages(
         "/p",
@@ -410,7 +385,7 @@ def test_changing_frame_id_warns_once_with_counts(tmp_path: Path) -> None:
         xyz,
         lambda s, p: {"header": header(s, "map" if s < ns[3] else "odom"), "pose": pose(p)},
     )
-    path = ros2_file(tmp_path / "f.mcap", "geometry_msgs/msg/PoseStamped", messages)
+    path = mcap_files.ros2("f.mcap", "geometry_msgs/msg/PoseStamped", messages)
     with pytest.warns(DataWarning) as record:
         body = read_mcap(path)["p"]
     texts = [str(w.message) for w in record if "frame_id" in str(w.message)]
@@ -503,32 +478,13 @@ def test_not_an_mcap_file(tmp_path: Path) -> None:
     assert one_line(excinfo) == f"{path}: not an MCAP file (bad magic bytes)"
 
 
-def raw_mcap(
-    path: Path,
-    schema: tuple[str, str, bytes] | None,
-    encoding: str,
-    schema_id: int | None = None,
-    messages: int = 3,
-) -> Path:
-    from mcap.writer import Writer
-
-    with path.open("wb") as handle:
-        writer = Writer(handle)
-        writer.start()
-        sid = 0
-        if schema is not None:
-            sid = writer.register_schema(name=schema[0], encoding=schema[1], data=schema[2])
-        channel = writer.register_channel(
-            topic="/x", message_encoding=encoding, schema_id=sid if schema_id is None else schema_id
-        )
-        for i in range(messages):
-            writer.add_message(channel_id=channel, log_time=i, publish_time=i, data=b"\0\1\0\0")
-        writer.finish()
-    return path
+def x_messages(encoding: str, schema: Any) -> list[tuple[str, str, Any, bytes, int]]:
+    """Three messages on topic /x with bytes no decoder is asked to read."""
+    return [("/x", encoding, schema, b"\0\1\0\0", i) for i in range(3)]
 
 
-def test_missing_schema_fails(tmp_path: Path) -> None:
-    path = raw_mcap(tmp_path / "m.mcap", None, "cdr")
+def test_missing_schema_fails(mcap_files: Any) -> None:
+    path = mcap_files.raw("m.mcap", x_messages("cdr", None))
     with pytest.raises(DataError) as excinfo:
         read_mcap(path, topics=["/x"])
     assert one_line(excinfo) == (
@@ -536,8 +492,8 @@ def test_missing_schema_fails(tmp_path: Path) -> None:
     )
 
 
-def test_dangling_schema_id_fails(tmp_path: Path) -> None:
-    path = raw_mcap(tmp_path / "m.mcap", None, "cdr", schema_id=7)
+def test_dangling_schema_id_fails(mcap_files: Any) -> None:
+    path = mcap_files.raw("m.mcap", x_messages("cdr", 7))
     with pytest.raises(DataError) as excinfo:
         read_mcap(path, topics=["/x"])
     assert one_line(excinfo) == (
@@ -545,8 +501,9 @@ def test_dangling_schema_id_fails(tmp_path: Path) -> None:
     )
 
 
-def test_unknown_schema_type_fails(tmp_path: Path) -> None:
-    path = raw_mcap(tmp_path / "m.mcap", ("my_msgs/msg/Thing", "ros2msg", b"int32 a\n"), "cdr")
+def test_unknown_schema_type_fails(mcap_files: Any) -> None:
+    schema = ("my_msgs/msg/Thing", "ros2msg", b"int32 a\n")
+    path = mcap_files.raw("m.mcap", x_messages("cdr", schema))
     with pytest.raises(DataError) as excinfo:
         read_mcap(path, topics=["/x"])
     assert one_line(excinfo) == (
@@ -560,10 +517,9 @@ def test_unknown_schema_type_fails(tmp_path: Path) -> None:
     )
 
 
-def test_unknown_encoding_fails(tmp_path: Path) -> None:
-    path = raw_mcap(
-        tmp_path / "m.mcap", ("geometry_msgs/msg/PoseStamped", "flatbuffer", b""), "flatbuffer"
-    )
+def test_unknown_encoding_fails(mcap_files: Any) -> None:
+    schema = ("geometry_msgs/msg/PoseStamped", "flatbuffer", b"")
+    path = mcap_files.raw("m.mcap", x_messages("flatbuffer", schema))
     with pytest.raises(DataError) as excinfo:
         read_mcap(path, topics=["/x"])
     assert one_line(excinfo) == (
@@ -582,32 +538,26 @@ def test_missing_topic_lists_usable_topics(tmp_path: Path) -> None:
     )
 
 
-def test_empty_topic_fails(tmp_path: Path) -> None:
-    from mcap_ros2.writer import Writer
-    from rosbags.typesys import Stores, get_typestore
-
-    store = get_typestore(Stores.ROS2_HUMBLE)
-    path = tmp_path / "e.mcap"
-    with path.open("wb") as handle:
-        writer = Writer(handle)
-        text, _ = store.generate_msgdef("geometry_msgs/msg/PoseStamped", ros_version=2)
-        schema = writer.register_msgdef("geometry_msgs/msg/PoseStamped", text)
-        writer.write_message("/full", schema, {"header": header(1), "pose": pose((0, 0, 0))}, 1)
-        writer._writer.register_channel(topic="/empty", message_encoding="cdr", schema_id=schema.id)
-        writer.finish()
+def test_empty_topic_fails(mcap_files: Any) -> None:
+    path = mcap_files.ros2(
+        "e.mcap",
+        "geometry_msgs/msg/PoseStamped",
+        [("/full", {"header": header(1), "pose": pose((0, 0, 0))}, 1)],
+        empty_topics=["/empty"],
+    )
     with pytest.raises(DataError) as excinfo:
         read_mcap(path, topics=["/empty"])
     assert one_line(excinfo) == f"{path}, topic /empty: no messages"
     assert read_mcap(path).names == ["full"]
 
 
-def test_partly_zero_header_stamps_fail(tmp_path: Path) -> None:
+def test_partly_zero_header_stamps_fail(mcap_files: Any) -> None:
     ns, xyz = helix(4)
     messages = [
         ("/p", {"header": header(0 if i == 2 else int(s)), "pose": pose(p)}, int(s))
         for i, (s, p) in enumerate(zip(ns, xyz, strict=True))
     ]
-    path = ros2_file(tmp_path / "z.mcap", "geometry_msgs/msg/PoseStamped", messages)
+    path = mcap_files.ros2("z.mcap", "geometry_msgs/msg/PoseStamped", messages)
     with pytest.raises(DataError) as excinfo:
         read_mcap(path)
     assert one_line(excinfo) == (

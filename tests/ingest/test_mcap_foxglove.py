@@ -58,21 +58,12 @@ def test_foxglove_round_trip_is_bit_identical(tmp_path: Path, encoding: str) -> 
     assert back["marker"].orientation is None
 
 
-def protobuf_file(path: Path, messages: list[tuple[str, Any, int]]) -> Path:
-    from mcap_protobuf.writer import Writer
-
-    with path.open("wb") as handle, Writer(handle) as writer:
-        for topic, message, log_time in messages:
-            writer.write_message(topic, message, log_time=log_time, publish_time=log_time)
-    return path
-
-
 def fox_time(target: Any, ns: int) -> None:
     target.seconds = ns // 10**9
     target.nanos = ns % 10**9
 
 
-def test_foxglove_frame_transforms_and_poses_in_frame(tmp_path: Path) -> None:
+def test_foxglove_frame_transforms_and_poses_in_frame(mcap_files: Any) -> None:
     from foxglove_schemas_protobuf.FrameTransform_pb2 import FrameTransform
     from foxglove_schemas_protobuf.FrameTransforms_pb2 import FrameTransforms
     from foxglove_schemas_protobuf.PosesInFrame_pb2 import PosesInFrame
@@ -100,7 +91,7 @@ def test_foxglove_frame_transforms_and_poses_in_frame(tmp_path: Path) -> None:
             pose.position.z = 100.0 * k + i
             pose.orientation.w = 1.0
         messages.append(("/poses", poses, ns))
-    path = protobuf_file(tmp_path / "fox.mcap", messages)
+    path = mcap_files.protobuf("fox.mcap", messages)
 
     every = read_mcap(path)
     assert sorted(every.names) == ["arm", "base", "cam_tf", "poses:0", "poses:1", "poses:2"]
@@ -154,7 +145,7 @@ def enu_reference(
     return np.column_stack([east, north, up])
 
 
-def test_location_fix_becomes_local_enu(tmp_path: Path) -> None:
+def test_location_fix_becomes_local_enu(mcap_files: Any) -> None:
     from foxglove_schemas_protobuf.LocationFix_pb2 import LocationFix
 
     n = 30
@@ -166,7 +157,7 @@ def test_location_fix_becomes_local_enu(tmp_path: Path) -> None:
         fix = LocationFix(frame_id="gps", latitude=lat[i], longitude=lon[i], altitude=alt[i])
         fox_time(fix.timestamp, START_NS + i * 100_000_000)
         messages.append(("/fix", fix, START_NS + i * 100_000_000))
-    path = protobuf_file(tmp_path / "fix.mcap", messages)
+    path = mcap_files.protobuf("fix.mcap", messages)
     body = read_mcap(path)["fix"]
     np.testing.assert_allclose(
         body.position, enu_reference(lat, lon, alt, (lat[0], lon[0], alt[0])), atol=1e-6
@@ -180,35 +171,6 @@ def test_location_fix_becomes_local_enu(tmp_path: Path) -> None:
     origin = (44.99, 9.0, 100.0)
     shifted = read_mcap(path, enu_origin=origin)["fix"]
     np.testing.assert_allclose(shifted.position, enu_reference(lat, lon, alt, origin), atol=1e-6)
-
-
-def ros1_mcap(path: Path, messages: list[tuple[str, str, Any, int]]) -> Path:
-    """Write ROS 1 encoded messages (topic, type, rosbags message, log ns) into MCAP."""
-    from mcap.writer import Writer
-    from rosbags.typesys import Stores, get_typestore
-
-    store = get_typestore(Stores.ROS1_NOETIC)
-    with path.open("wb") as handle:
-        writer = Writer(handle)
-        writer.start(profile="ros1", library="test")
-        channels: dict[str, int] = {}
-        for topic, type_name, message, log in messages:
-            if topic not in channels:
-                text, _ = store.generate_msgdef(type_name, ros_version=1)
-                schema = writer.register_schema(
-                    name=type_name.replace("/msg/", "/"), encoding="ros1msg", data=text.encode()
-                )
-                channels[topic] = writer.register_channel(
-                    topic=topic, message_encoding="ros1", schema_id=schema
-                )
-            writer.add_message(
-                channel_id=channels[topic],
-                log_time=log,
-                publish_time=log,
-                data=bytes(store.serialize_ros1(message, type_name)),
-            )
-        writer.finish()
-    return path
 
 
 def ros1_types() -> Any:
@@ -226,7 +188,7 @@ def ros1_header(t: Any, ns: int, frame: str) -> Any:
 
 
 @pytest.mark.parametrize("fast", [True, False])
-def test_ros1_encoded_mcap_pose_and_navsat(tmp_path: Path, fast: bool) -> None:
+def test_ros1_encoded_mcap_pose_and_navsat(mcap_files: Any, fast: bool) -> None:
     t = ros1_types().types
     n = 12
     lat = -33.0 + np.arange(n) * 3e-6
@@ -252,7 +214,7 @@ def test_ros1_encoded_mcap_pose_and_navsat(tmp_path: Path, fast: bool) -> None:
             position_covariance_type=0,
         )
         messages.append(("/fix", "sensor_msgs/msg/NavSatFix", fix, ns))
-    path = ros1_mcap(tmp_path / "r1.mcap", messages)
+    path = mcap_files.ros1("r1.mcap", messages)
     with pytest.warns(DataWarning, match="1 of 12 fixes have no fix or NaN coordinates"):
         recording = read_mcap(path, fast=fast)
     pose = recording["pose"]
@@ -268,31 +230,21 @@ def test_ros1_encoded_mcap_pose_and_navsat(tmp_path: Path, fast: bool) -> None:
     np.testing.assert_allclose(fix.position, expected, atol=1e-6)
 
 
-def test_json_without_schema_and_bad_json(tmp_path: Path) -> None:
-    from mcap.writer import Writer
-
-    path = tmp_path / "j.mcap"
-    with path.open("wb") as handle:
-        writer = Writer(handle)
-        writer.start()
-        schema = writer.register_schema(
-            name="foxglove.PoseInFrame", encoding="jsonschema", data=b"{}"
-        )
-        channel = writer.register_channel(topic="/p", message_encoding="json", schema_id=schema)
-        for i in range(3):
-            body = {
-                "timestamp": {"sec": 1, "nsec": i},
-                "frame_id": "w",
-                "pose": {
-                    "position": {"x": i, "y": 0, "z": 0},
-                    "orientation": {"x": 0, "y": 0, "z": 0, "w": 1},
-                },
-            }
-            writer.add_message(
-                channel_id=channel, log_time=i, publish_time=i, data=json.dumps(body).encode()
-            )
-        writer.add_message(channel_id=channel, log_time=9, publish_time=9, data=b"{not json")
-        writer.finish()
+def test_json_without_schema_and_bad_json(mcap_files: Any) -> None:
+    schema = ("foxglove.PoseInFrame", "jsonschema", b"{}")
+    messages = []
+    for i in range(3):
+        body = {
+            "timestamp": {"sec": 1, "nsec": i},
+            "frame_id": "w",
+            "pose": {
+                "position": {"x": i, "y": 0, "z": 0},
+                "orientation": {"x": 0, "y": 0, "z": 0, "w": 1},
+            },
+        }
+        messages.append(("/p", "json", schema, json.dumps(body).encode(), i))
+    messages.append(("/p", "json", schema, b"{not json", 9))
+    path = mcap_files.raw("j.mcap", messages)
     with pytest.raises(DataError) as excinfo:
         read_mcap(path)
     message = str(excinfo.value)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -83,21 +84,15 @@ def test_record_wins_over_attachment_and_track_attachment_is_found() -> None:
     assert from_mcap([], [], "w") is None
 
 
-def test_broken_metadata_in_a_file_is_one_line(tmp_path: Path) -> None:
-    from mcap.writer import Writer
-
+def test_broken_metadata_in_a_file_is_one_line(mcap_files: Any, tmp_path: Path) -> None:
     t = np.arange(3.0)
     path = write_mcap(
         Recording.of(Trajectory("a", t, np.zeros((3, 3)))), tmp_path / "a.mcap", metadata_in="none"
     )
-    broken = tmp_path / "b.mcap"
-    with broken.open("wb") as handle:
-        writer = Writer(handle)
-        writer.start()
-        writer.add_metadata(
-            "frenet", {"format": "frenet-metadata", "version": "1", "bodies": "{oops"}
-        )
-        writer.finish()
+    broken = mcap_files.raw(
+        "b.mcap",
+        metadata={"frenet": {"format": "frenet-metadata", "version": "1", "bodies": "{oops"}},
+    )
     with pytest.raises(DataError) as excinfo:
         read_mcap(broken)
     message = str(excinfo.value)
