@@ -35,7 +35,8 @@ SEED_INDEX_SPIKE_N = 7700.0
 
 
 def _sections(recording: Recording, results: Results, name: str) -> dict[str, dict[str, float]]:
-    """Per-section numbers of one wheelset (degrees for angles, s and m for contact)."""
+    """Per-section numbers of one wheelset (degrees for angles, s and m for contact);
+    ``python benchmarks/sim_validation.py`` prints these and more as tables."""
     frame = results.frames[name]
     channels = recording[name].metadata["channels"]
     section = frame["section"].to_numpy()
@@ -52,10 +53,8 @@ def _sections(recording: Recording, results: Results, name: str) -> dict[str, di
             "yaw_max": float(np.abs(yaw[m]).max()),
             "yaw_std": float(yaw[m].std()),
             "yaw_r": float(np.corrcoef(chainage[m], yaw[m])[0, 1]) if yaw[m].std() > 0 else 0.0,
-            "aoa_mean": float(aoa[m].mean()),
             "aoa_max": float(np.abs(aoa[m]).max()),
             "phi_nan": float(np.isnan(phi[m]).mean()),
-            "phi_median": float(np.nanmedian(phi[m])) if np.isfinite(phi[m]).any() else math.nan,
             "phi_p95": float(np.nanpercentile(phi[m], 95))
             if np.isfinite(phi[m]).any()
             else math.nan,
@@ -70,13 +69,13 @@ def _sections(recording: Recording, results: Results, name: str) -> dict[str, di
             row[f"flange_{side}_to"] = (
                 float(chainage[m][contact].max()) if contact.any() else math.nan
             )
-            row[f"flange_{side}_max_kN"] = float(channels[f"flange_force_{side}_N"][m].max()) / 1e3
         numbers[label] = row
     return numbers
 
 
-def _index(results: Results) -> dict[str, float]:
-    """Peak of the centrifugal-force index (vector sum over the bodies) and where it is."""
+def _index(results: Results) -> dict[str, float | str]:
+    """Peak of the centrifugal-force index (vector sum over the bodies), the section of
+    the front wheelset then, and the peak of the track-based sum."""
     bogie = results.tables["bogie"]
     index = bogie["centrifugal_sum_N"].to_numpy()
     peak = int(np.nanargmax(index))
@@ -85,45 +84,35 @@ def _index(results: Results) -> dict[str, float]:
     row = int(np.argmin(np.abs(front["time_s"].to_numpy() - time_s)))
     return {
         "peak_N": float(index[peak]),
-        "time_s": time_s,
-        "front_s_m": float(front["s_track_m"].to_numpy()[row]),
         "section": str(front["section"].to_numpy()[row]),
         "track_peak_N": float(np.nanmax(bogie["track_centrifugal_sum_N"].to_numpy())),
-        "track_at_peak_N": float(bogie["track_centrifugal_sum_N"].to_numpy()[peak]),
     }
 
 
-def _print(
-    preset: str, recording: Recording, results: Results, capsys: pytest.CaptureFixture[str]
-) -> dict[str, object]:
-    lines = [f"\n{preset} on seed-300m at 17.4 m/s, per wheelset and section:"]
-    tables = {}
-    for name in WHEELSETS:
-        tables[name] = _sections(recording, results, name)
-        for label, r in tables[name].items():
-            contact = "".join(
-                f" {side} {r[f'flange_{side}_s']:4.2f} s [{r[f'flange_{side}_from']:5.1f}, "
-                f"{r[f'flange_{side}_to']:5.1f}] m max {r[f'flange_{side}_max_kN']:4.1f} kN"
-                for side in ("left", "right")
-                if r[f"flange_{side}_s"] > 0
-            )
-            lines.append(
-                f"  {name[9:]:5s} {label:9s} flange{contact or ' none':44s} | yaw to track "
-                f"mean {r['yaw_mean']:+.3f}° max {r['yaw_max']:.3f}° σ {r['yaw_std']:.3f}° "
-                f"r(s) {r['yaw_r']:+.2f} | AoA(v) mean {r['aoa_mean']:+.3f}° max "
-                f"{r['aoa_max']:.3f}° | |φ| median {r['phi_median']:.2f}° p95 "
-                f"{r['phi_p95']:.2f}° undefined {r['phi_nan']:.0%}"
-            )
-    index = _index(results)
-    lines.append(
-        f"  centrifugal-force index (vector sum of {len(recording)} bodies): peak "
-        f"{index['peak_N']:.0f} N at t = {index['time_s']:.2f} s (front wheelset at "
-        f"{index['front_s_m']:.1f} m, {index['section']}); track-based sum there "
-        f"{index['track_at_peak_N']:.0f} N, its peak {index['track_peak_N']:.0f} N"
-    )
-    with capsys.disabled():
-        print("\n".join(lines))
-    return {"sections": tables, "index": index}
+def _numbers(recording: Recording, results: Results) -> dict[str, object]:
+    sections = {name: _sections(recording, results, name) for name in WHEELSETS}
+    return {"sections": sections, "index": _index(results)}
+
+
+def _contact_within_the_curving_part(
+    recording: Recording, front: dict[str, dict[str, float]]
+) -> None:
+    """The leading wheelset's flange contact needs curvature: it starts on the first
+    spiral and ends on the second (bounds: the track's section starts)."""
+    track = recording.track
+    starts = dict(zip(track.section_labels, track.section_starts_m, strict=True))
+    assert starts["1:spiral"] < front["1:spiral"]["flange_right_from"] < starts["2:curve"]
+    assert starts["3:spiral"] < front["3:spiral"]["flange_right_to"] < starts["4:tangent"]
+    assert front["0:tangent"]["flange_right_s"] == front["4:tangent"]["flange_right_s"] == 0.0
+
+
+# Regression guard on where the leading wheelset reaches its outer flange. There is no
+# closed form (it is set by the profiles' contact geometry, the wheelbase and the spiral);
+# the recorded chainages are converged to < 0.1 m in the integration (rtol 1e-4 to 1e-6,
+# Radau or BDF, 200 or 1000 Hz) and move < 0.3 m with the wheel/rail friction 0.4–0.5,
+# the bearing or Lenoir stiffness −20 % and the speed 16–19 m/s. A move beyond 1 m
+# therefore means the track, the contact tables or the bogie's geometry changed.
+ONSET_TOLERANCE_M = 1.0
 
 
 def _check_common(numbers: dict[str, object]) -> None:
@@ -164,9 +153,7 @@ def _check_common(numbers: dict[str, object]) -> None:
 
 
 def test_three_piece_against_the_seed(
-    three_piece_recording: Recording,
-    three_piece_results: Results,
-    capsys: pytest.CaptureFixture[str],
+    three_piece_recording: Recording, three_piece_results: Results
 ) -> None:
     """Three-piece bogie, preset defaults (car body left out, as in the seed).
 
@@ -176,8 +163,8 @@ def test_three_piece_against_the_seed(
 
     Differs, and why:
 
-    * Which wheels touch. Ours: the front wheelset's outer (right) flange from the second
-      half of the first spiral to the end of the second (54–235 m), the rear wheelset
+    * Which wheels touch. Ours: the front wheelset's outer (right) flange from 40 % into
+      the first spiral to near the end of the second (54–235 m), the rear wheelset
       none. Seed: front right only in the second spiral, rear left over the first spiral
       and the curve, i.e. the whole bogie set towards the inner rail. At the balance
       speed our bodies have no net track-plane force, and the stiff bearings keep the
@@ -201,13 +188,14 @@ def test_three_piece_against_the_seed(
       The seed does not say what lets its three-piece steer (its cylindrical joints
       and preloads are not described far enough to tell).
     """
-    numbers = _print("three-piece", three_piece_recording, three_piece_results, capsys)
+    numbers = _numbers(three_piece_recording, three_piece_results)
     _check_common(numbers)
     sections = numbers["sections"]
     assert isinstance(sections, dict)
     front = sections["wheelset_front"]
-    assert front["1:spiral"]["flange_right_from"] == pytest.approx(54.0, abs=5.0)
-    assert front["3:spiral"]["flange_right_to"] == pytest.approx(235.0, abs=5.0)
+    _contact_within_the_curving_part(three_piece_recording, front)
+    assert front["1:spiral"]["flange_right_from"] == pytest.approx(53.7, abs=ONSET_TOLERANCE_M)
+    assert front["3:spiral"]["flange_right_to"] == pytest.approx(234.9, abs=ONSET_TOLERANCE_M)
     # A rigid bogie: the trailing wheelset runs radial, the leading one yaws by the
     # wheelbase over the radius.
     rear = sections["wheelset_rear"]
@@ -216,11 +204,7 @@ def test_three_piece_against_the_seed(
     assert abs(front["2:curve"]["yaw_mean"]) == pytest.approx(rigid, rel=0.1)
 
 
-def test_y25_against_the_seed(
-    y25_recording: Recording,
-    y25_results: Results,
-    capsys: pytest.CaptureFixture[str],
-) -> None:
+def test_y25_against_the_seed(y25_recording: Recording, y25_results: Results) -> None:
     """Y25 bogie, preset defaults (car body left out, as in the seed).
 
     Agrees with the seed: only the front wheelset touches a flange, its right (outer)
@@ -237,12 +221,14 @@ def test_y25_against_the_seed(
     curvature-continuous where the seed's ANCF track is not; φ undefined on the first
     tangent, where our bogie, undisturbed on a perfect track, runs straight.
     """
-    numbers = _print("y25", y25_recording, y25_results, capsys)
+    numbers = _numbers(y25_recording, y25_results)
     _check_common(numbers)
     sections = numbers["sections"]
     assert isinstance(sections, dict)
     front, rear = sections["wheelset_front"], sections["wheelset_rear"]
-    assert front["1:spiral"]["flange_right_from"] == pytest.approx(44.0, abs=5.0)
+    _contact_within_the_curving_part(y25_recording, front)
+    assert front["1:spiral"]["flange_right_from"] == pytest.approx(44.0, abs=ONSET_TOLERANCE_M)
+    assert front["3:spiral"]["flange_right_to"] == pytest.approx(232.4, abs=ONSET_TOLERANCE_M)
     assert abs(rear["2:curve"]["yaw_mean"]) < 0.01
     rigid = math.degrees(2.591 / 582.1)
     assert 0.5 * rigid < abs(front["2:curve"]["yaw_mean"]) < 0.8 * rigid
@@ -300,8 +286,16 @@ def test_recording_bodies_masses_and_channels(
         body = recording[name]
         assert set(body.metadata["channels"]) >= set(BODY_CHANNELS)
         assert set(body.metadata["channel_descriptions"]) == set(body.metadata["channels"])
+    # The run lasts until the front wheelset reaches the end of the track; the rear one
+    # starts at 0, so the bogie covers the track length less its wheelbase.
+    length, rate = recording.track.length, meta["options"]["sample_rate_hz"]
+    duration = (length - parameters["wheelbase_m"]) / meta["speed_mps"]
+    samples = math.floor(duration * rate + 1e-9) + 1
+    front_chainage = recording["wheelset_front"].metadata["channels"]["s_m"]
+    assert length - meta["speed_mps"] / rate < front_chainage[-1] <= length
     for body in recording:
-        assert len(body) == 3419  # 17.09 s at 200 Hz
+        assert len(body) == samples
+        assert body.t[-1] == pytest.approx((samples - 1) / rate, abs=1e-12)
         assert body.velocity is not None
         assert body.acceleration is not None
         assert np.linalg.norm(body.orientation, axis=1) == pytest.approx(1.0)

@@ -13,10 +13,12 @@ import math
 
 import numpy as np
 import pytest
+from scipy.optimize import brentq
 
 import frenet
 from frenet.sim import simulate
 from frenet.sim.contact import ContactTables, cone_tables
+from frenet.sim.frame import frame_samples
 from frenet.track import Section, Track
 from frenet.trajectory import Recording
 
@@ -40,10 +42,13 @@ def test_klingel_wavelength_of_a_pure_cone(straight_track: Track) -> None:
     recording = simulate("cone", track=straight_track, speed=3.0, tables=tables,
                          lateral_offset_m=1e-4, duration_s=100.0 / 3.0)  # fmt: skip
     wavelength, amplitude = _wavelength(recording)
-    klingel = 2 * math.pi * math.sqrt(0.457 * 0.75 / 0.05)
-    assert klingel == pytest.approx(16.45, abs=0.01)
-    # Measured 16.72 m (+1.6 %): the model also lets the contact point move with the roll,
-    # ẏ(1 + r0 γ/e), which Klingel's kinematics leave out.
+    # A second method for the conicity: EN 15302's, integrated from the tables' rolling
+    # radii at the run's amplitude, is the cone's slope.
+    assert tables.equivalent_conicity(amplitude) == pytest.approx(0.05, rel=1e-3)
+    r0, e0 = tables.nominal_radius_m, tables.semi_spacing_m
+    klingel = 2 * math.pi * math.sqrt(r0 * e0 / 0.05)
+    # Measured 16.72 m against 16.45 m (+1.6 %): the model also lets the contact point
+    # move with the roll, ẏ(1 + r0 γ/e), which Klingel's kinematics leave out.
     assert wavelength == pytest.approx(klingel, rel=0.03)
     assert amplitude < 2e-4
 
@@ -75,16 +80,28 @@ CANT = GAUGE * BALANCE_SPEED**2 / (GRAVITY * RADIUS)  # zero cant deficiency at 
 
 
 def test_boocock_pure_rolling_line() -> None:
-    """Cone γ = 0.2, R = 1000 m at zero cant deficiency: y0 = r0 l0/(γR) towards the outer rail."""
+    """Cone γ = 0.2, R = 1000 m at zero cant deficiency: y0 = r0 l0/(γR) towards the outer
+    rail, and the same from the tables' geometry: the shift at which the rolling radii are
+    in the ratio of the contact points' path radii."""
     track = _curve(RADIUS, CANT, lead_in=True)
+    tables = cone_tables(0.2)
     recording = simulate(
-        "cone", track=track, speed=BALANCE_SPEED, tables=cone_tables(0.2), lateral_offset_m=0.0
+        "cone", track=track, speed=BALANCE_SPEED, tables=tables, lateral_offset_m=0.0
     )
     channels = recording["wheelset"].metadata["channels"]
     in_curve = channels["s_m"] > 100.0
     steady = channels["lateral_offset_m"][in_curve].mean()
-    boocock = -0.457 * 0.75 / (0.2 * RADIUS)  # negative: to the right, the outer rail
-    assert boocock == pytest.approx(-1.714e-3, rel=1e-3)
+    r0, e0 = tables.nominal_radius_m, tables.semi_spacing_m
+    boocock = -r0 * e0 / (0.2 * RADIUS)  # negative: to the right, the outer rail
+
+    def rolling_mismatch(y: float) -> float:
+        # Left curve: a contact point at d to the left of the centreline runs on R − d.
+        row = tables.at(y)
+        inner, outer = RADIUS - (y + row["rho_l_left"]), RADIUS - (y + row["rho_l_right"])
+        return float(row["r_left"] / inner - row["r_right"] / outer)
+
+    pure_rolling = brentq(rolling_mismatch, -0.01, 0.01, xtol=1e-12)
+    assert pure_rolling == pytest.approx(boocock, rel=1e-6)
     assert steady == pytest.approx(boocock, rel=0.05)
 
 
@@ -99,12 +116,17 @@ def _constant_curve_run(speed: float) -> dict[str, float]:
         channels[f"creep_force_lateral_{side}_N"] * np.cos(channels[f"contact_angle_{side}_rad"])
         for side in ("left", "right")
     )
-    bank = math.atan(CANT / GAUGE)
+    # Unbalanced force along the track's own lateral axis L: m (a − g)·L with the
+    # centreline's acceleration V² c'' and gravity −g ẑ (positive: outward force needed).
+    frame = frame_samples(track, channels["s_m"][keep])
+    needed = (
+        speed**2 * np.einsum("ij,ij->i", frame.c2, frame.lateral) + GRAVITY * frame.lateral[:, 2]
+    )
     return {
         "y": float(channels["lateral_offset_m"][keep].mean()),
         "yaw": float(channels["yaw_rad"][keep].mean()),
         "creep": float(np.mean(creep[keep])),
-        "unbalanced": 1568.0 * (speed**2 * math.cos(bank) / RADIUS - GRAVITY * math.sin(bank)),
+        "unbalanced": 1568.0 * float(np.mean(needed)),
     }
 
 
@@ -116,7 +138,14 @@ def test_balance_speed() -> None:
     stays on the pure rolling line to within 1 µm."""
     slow, balanced, fast = (_constant_curve_run(f * BALANCE_SPEED) for f in (0.8, 1.0, 1.2))
     weight = 1568.0 * GRAVITY
-    assert balanced["unbalanced"] == pytest.approx(0.0, abs=1e-9)
+    # The cant G V²/(g R) balances 5 m/s in the track model's geometry (bank atan(h/G)).
+    assert abs(balanced["unbalanced"]) < 1e-9 * weight
+    # Off balance: the closed form m (V² cos φ/R − g sin φ), φ the bank.
+    bank = math.atan(CANT / GAUGE)
+    for run, factor in ((slow, 0.8), (fast, 1.2)):
+        closed = 1568.0 * ((factor * BALANCE_SPEED) ** 2 * math.cos(bank) / RADIUS
+                           - GRAVITY * math.sin(bank))  # fmt: skip
+        assert run["unbalanced"] == pytest.approx(closed, rel=1e-6)
     # Measured −9.2 N: the gyroscopic roll moment and the spin-creep forces shift ≈ 47 N of
     # load to the outer wheel, whose normal force leans 0.2 rad inward; the creep force
     # balances that lateral part.
@@ -137,39 +166,18 @@ def test_balance_speed() -> None:
         assert run["y"] == pytest.approx(balanced["y"], abs=1e-6)
 
 
-def test_concept_demonstration(
-    concept_recording: Recording, capsys: pytest.CaptureFixture[str]
-) -> None:
+def test_concept_demonstration(concept_recording: Recording) -> None:
     """Seed ch. 7: m = 1568 kg, APTA 120 wheels, 15 m/s on seed-300m, 0.3 m/s kick.
 
     Seed account (PHYSICS.md): hunting on the tangents, Frenet φ within about ±1° on
     tangent track, centrifugal force oscillating about the track-based m V²/R_t = 606 N
     in the curve; the bogies of ch. 9 were in flange contact in the curve.
+    (``python benchmarks/sim_validation.py`` prints the numbers section by section.)
     """
     results = frenet.analyze(concept_recording)
     frame = results.frames["wheelset"]
     channels = concept_recording["wheelset"].metadata["channels"]
     sections = frame["section"].to_numpy()
-    rows = []
-    for label in concept_recording.track.section_labels:
-        m = sections == label
-        phi = np.degrees(np.abs(frame["phi_rad"].to_numpy()[m]))
-        force = frame["centrifugal_force_N"].to_numpy()[m]
-        y = channels["lateral_offset_m"][m] * 1e3
-        flange = max(
-            channels["flange_force_left_N"][m].max(), channels["flange_force_right_N"][m].max()
-        )
-        rows.append(
-            f"{label:10s} y {y.mean():7.2f} [{y.min():6.2f}, {y.max():6.2f}] mm  "
-            f"flange L/R {channels['flange_contact_left'][m].mean():4.2f}/"
-            f"{channels['flange_contact_right'][m].mean():4.2f} "
-            f"max {flange:6.0f} N  |φ| med/p95/max "
-            f"{np.median(phi):5.2f}/{np.percentile(phi, 95):5.2f}/{phi.max():5.1f}°  "
-            f"F_c mean {force.mean():6.1f} [{force.min():6.1f}, {force.max():7.1f}] N  "
-            f"track {frame['track_centrifugal_force_N'].to_numpy()[m].mean():6.1f} N"
-        )
-    with capsys.disabled():
-        print("\nconcept demonstration, section by section:\n  " + "\n  ".join(rows))
 
     def part(label: str, name: str) -> np.ndarray:
         return np.asarray(frame[name].to_numpy()[sections == label], dtype=np.float64)
