@@ -131,6 +131,23 @@ def _load_sim() -> ReaderFunction:
     return lambda path, **options: read_sim(path, **options)
 
 
+def _lazy(module: str, function: str) -> Callable[[], Any]:
+    """A loader that imports ``module`` and returns its ``function`` when first called."""
+
+    def load() -> Any:
+        from importlib import import_module
+
+        return getattr(import_module(module), function)
+
+    return load
+
+
+def _lazy_probe(module: str, function: str) -> Callable[[Path], bool]:
+    """A content probe that imports its module only when a file is probed."""
+    load = _lazy(module, function)
+    return lambda path: bool(load()(path))
+
+
 #: The registered readers by name, in registration order (the order probes run in).
 READERS: dict[str, ReaderEntry] = {
     entry.name: entry
@@ -139,6 +156,33 @@ READERS: dict[str, ReaderEntry] = {
         ReaderEntry("mcap", _load_mcap, suffixes=(".mcap",)),
         ReaderEntry("rosbag", _load_bag, suffixes=(".bag", ".db3", DIRECTORY)),
         ReaderEntry("sim", _load_sim, schemes=(SIM_PREFIX,)),
+        ReaderEntry("tum", _lazy("ingest.tum", "read_tum"), suffixes=(".tum",)),
+        ReaderEntry(
+            "tum-text",
+            _lazy("ingest.tum", "read_tum"),
+            suffixes=(".txt",),
+            probe=_lazy_probe("ingest.tum", "looks_like_tum"),
+        ),
+        ReaderEntry(
+            "kitti",
+            _lazy("ingest.kitti", "read_kitti"),
+            suffixes=(".txt",),
+            probe=_lazy_probe("ingest.kitti", "looks_like_kitti"),
+        ),
+        ReaderEntry(
+            "euroc",
+            _lazy("ingest.euroc", "read_euroc"),
+            suffixes=(".csv",),
+            probe=_lazy_probe("ingest.euroc", "looks_like_euroc"),
+        ),
+        ReaderEntry("gpx", _lazy("ingest.gnss", "read_gpx"), suffixes=(".gpx",)),
+        ReaderEntry("nmea", _lazy("ingest.gnss", "read_nmea"), suffixes=(".nmea",)),
+        ReaderEntry(
+            "nmea-text",
+            _lazy("ingest.gnss", "read_nmea"),
+            suffixes=(".txt", ".log"),
+            probe=_lazy_probe("ingest.gnss", "looks_like_nmea"),
+        ),
     )
 }
 

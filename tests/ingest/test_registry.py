@@ -78,22 +78,50 @@ def test_registered_reader_is_loaded_only_when_used(tmp_path: Path) -> None:
 
 def test_content_probe_chooses_between_readers_of_one_suffix(tmp_path: Path) -> None:
     ingest.register_reader(
-        "kitti", lambda: reader_named("kitti"), suffixes=[".txt"], probe=starts_with("1 0 0 ")
+        "poses-a", lambda: reader_named("poses-a"), suffixes=[".txt"], probe=starts_with("AAA ")
     )
     ingest.register_reader(
-        "tum", lambda: reader_named("tum"), suffixes=[".txt"], probe=starts_with("#tum")
+        "poses-b", lambda: reader_named("poses-b"), suffixes=[".txt"], probe=starts_with("#bbb")
     )
-    kitti = tmp_path / "poses.txt"
-    kitti.write_text("1 0 0 0 0 1 0 0 0 0 1 0\n")
-    tum = tmp_path / "traj.txt"
-    tum.write_text("#tum\n0 0 0 0 0 0 0 1\n")
+    first = tmp_path / "poses.txt"
+    first.write_text("AAA 1 0 0 0 0 1 0 0 0 0 1 0\n")
+    second = tmp_path / "traj.txt"
+    second.write_text("#bbb\nB\n")
     plain = tmp_path / "log.txt"
     plain.write_text("t,x,y,z\n0,0,0,0\n1,1,1,1\n")
-    assert ingest.load(kitti).names == ["kitti"]
-    assert ingest.load(tum).names == ["tum"]
+    assert ingest.load(first).names == ["poses-a"]
+    assert ingest.load(second).names == ["poses-b"]
     # The CSV reader claims .txt without a probe: the fallback.
     assert ingest.entry_for(plain).name == "csv"
     assert ingest.load(plain).names == ["log"]
+
+
+def test_text_formats_are_told_apart_by_content(tmp_path: Path) -> None:
+    tum = tmp_path / "groundtruth.txt"
+    tum.write_text("# timestamp tx ty tz qx qy qz qw\n1.0 0 0 0 0 0 0 1\n")
+    kitti = tmp_path / "00.txt"
+    kitti.write_text("1 0 0 0 0 1 0 0 0 0 1 0\n")
+    nmea = tmp_path / "drive.txt"
+    nmea.write_text("$GPRMC,123519,A,4807.038,N,01131.000,E,022.4,084.4,230394,003.1,W*6A\n")
+    euroc = tmp_path / "data.csv"
+    euroc.write_text(
+        "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],"
+        "q_RS_y [],q_RS_z []\n1403636579758555392,0,0,0,1,0,0,0\n"
+    )
+    plain = tmp_path / "log.csv"
+    plain.write_text("t,x,y,z\n0,0,0,0\n1,1,1,1\n")
+    named = {path.name: ingest.entry_for(path).name for path in (tum, kitti, nmea, euroc, plain)}
+    assert named == {
+        "groundtruth.txt": "tum-text",
+        "00.txt": "kitti",
+        "drive.txt": "nmea-text",
+        "data.csv": "euroc",
+        "log.csv": "csv",
+    }
+    for suffix, name in ((".tum", "tum"), (".gpx", "gpx"), (".nmea", "nmea")):
+        path = tmp_path / f"x{suffix}"
+        path.write_text("")
+        assert ingest.entry_for(path).name == name
 
 
 def test_content_fitting_no_probe_is_a_data_error(tmp_path: Path) -> None:
@@ -148,7 +176,8 @@ def test_unknown_suffix_lists_the_known_ones(tmp_path: Path) -> None:
     path = tmp_path / "track.xyz"
     path.write_text("")
     message = (
-        f"{path}: no reader for '.xyz' inputs (known: .bag, .csv, .db3, .mcap, .txt, dir, sim:)"
+        f"{path}: no reader for '.xyz' inputs "
+        "(known: .bag, .csv, .db3, .gpx, .log, .mcap, .nmea, .tum, .txt, dir, sim:)"
     )
     with pytest.raises(UsageError) as excinfo:
         ingest.load(path)
@@ -162,7 +191,8 @@ def test_unknown_suffix_lists_the_known_ones(tmp_path: Path) -> None:
     with pytest.raises(UsageError) as excinfo:
         ingest.load(bare)
     assert str(excinfo.value) == (
-        f"{bare}: no reader for '' inputs (known: .bag, .csv, .db3, .mcap, .txt, .xyz, dir, sim:)"
+        f"{bare}: no reader for '' inputs "
+        "(known: .bag, .csv, .db3, .gpx, .log, .mcap, .nmea, .tum, .txt, .xyz, dir, sim:)"
     )
 
 
