@@ -114,14 +114,16 @@ def add_analyze(verbs: Any) -> None:
         "  frenet analyze sample_data/wheelset_hunting.csv --track seed-300m --mass 1568\n"
         "  frenet analyze log.mcap --topic /tf:odom->base_link --mass 1568 --out results.parquet\n"
         "  frenet analyze run.mcap --rrd run.rrd --plots figures/ --report report.html\n"
-        "  frenet analyze 'sim:wheelset?speed=15' --klingel 0.457,0.75,0.05",
+        "  frenet analyze 'sim:wheelset?speed=15' --klingel 0.457,0.75,0.05\n"
+        "  frenet analyze poses/00.txt --times sequences/00/times.txt --mass 1500",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     analyze.add_argument(
         "input",
         metavar="INPUT",
-        help="recorded positions: CSV, MCAP, ROS 1 .bag, ROS 2 bag directory or .db3, "
-        "or a simulator run such as sim:wheelset?speed=15",
+        help="recorded positions: CSV, MCAP, ROS 1 .bag, ROS 2 bag directory or .db3, TUM, "
+        "KITTI poses, EuRoC ground truth, GPX, NMEA, or a simulator run such as "
+        "sim:wheelset?speed=15",
     )
     add_input_options(analyze)
     analyze.add_argument(

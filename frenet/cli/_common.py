@@ -123,6 +123,10 @@ def _reader_options(args: argparse.Namespace) -> tuple[dict[str, Any], list[str]
         options["columns"] = _parse_columns(args.columns)
     if args.time_unit is not None:
         options["time_unit"] = args.time_unit
+    if args.times is not None:
+        options["times"] = args.times
+    if args.rate is not None:
+        options["rate_hz"] = args.rate
     return options, [item for item in args.body if "=" not in item]
 
 
@@ -205,6 +209,18 @@ def add_input_options(parser: argparse.ArgumentParser) -> None:
         "--time-unit",
         choices=("s", "ms", "us", "ns"),
         help="unit of a CSV time column (default: s, or ns for integer nanosecond stamps)",
+    )
+    parser.add_argument(
+        "--times",
+        type=Path,
+        metavar="FILE",
+        help="KITTI poses: the sequence's times file (one time in s a line)",
+    )
+    parser.add_argument(
+        "--rate",
+        type=float,
+        metavar="HZ",
+        help="KITTI poses without a times file: the sampling rate",
     )
     parser.add_argument("--smoothing", choices=SMOOTHING_METHODS, default="auto")
     parser.add_argument(

@@ -378,3 +378,36 @@ def test_a_signal_mid_run_leaves_no_output_and_no_temporary(
     assert "Traceback" not in stderr
     assert stderr.strip().splitlines()[-1].startswith("frenet: ")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_ground_truth_text_formats_from_the_command_line(tmp_path: Path) -> None:
+    from scipy.spatial.transform import Rotation
+
+    radius, speed, rate = 50.0, 5.0, 20.0
+    t = np.arange(400) / rate
+    angle = speed / radius * t
+    x, y = radius * np.sin(angle), radius * (1 - np.cos(angle))
+    quaternions = Rotation.from_euler("z", angle[:, None]).as_quat()
+    tum = tmp_path / "groundtruth.txt"
+    rows = [
+        f"{a:.9f} {b:.17g} {c:.17g} 0 " + " ".join(f"{v:.17g}" for v in q)
+        for a, b, c, q in zip(1700000000 + t, x, y, quaternions, strict=True)
+    ]
+    tum.write_text("# timestamp tx ty tz qx qy qz qw\n" + "\n".join(rows) + "\n")
+    # KITTI: camera frame x right, y down, z forward; the ground is the x-z plane.
+    kitti = tmp_path / "00.txt"
+    kitti.write_text(
+        "\n".join(f"1 0 0 {-b:.17g} 0 1 0 0 0 0 1 {a:.17g}" for a, b in zip(x, y, strict=True))
+        + "\n"
+    )
+    times = tmp_path / "times.txt"
+    times.write_text("\n".join(f"{value:.6e}" for value in t) + "\n")
+    for args in ([tum], [kitti, "--rate", str(rate)], [kitti, "--times", times]):
+        out = tmp_path / "out.csv"
+        result = frenet_cli("analyze", *args, "--smoothing", "finite", "--out", out)
+        assert result.returncode == 0, result.stderr
+        frame = pd.read_csv(out)
+        np.testing.assert_allclose(frame["curvature_1pm"].iloc[5:-5], 1 / radius, rtol=1e-4)
+        np.testing.assert_allclose(frame["speed_mps"].iloc[5:-5], speed, rtol=1e-4)
+    missing = frenet_cli("analyze", kitti)
+    assert_one_line_error(missing, 2, "rate")
