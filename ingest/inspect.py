@@ -14,14 +14,22 @@ pairs they hold, since those are what ``--topic TOPIC:PARENT->CHILD`` selects.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
 
 from frenet.errors import DataError, UsageError
-from ingest.messages import TopicInfo, normalize_type
+from ingest.cdr_fast import Columns
+from ingest.messages import (
+    TopicInfo,
+    body_problem,
+    normalize_type,
+    too_few_samples,
+    topic_problem,
+    transform_pairs,
+)
 
 __all__ = ["Inspection", "TopicSummary", "format_inspection", "inspect_path"]
 
@@ -37,7 +45,9 @@ class TopicSummary:
         count: Number of messages.
         start_ns: Log time of the first message in ns, or None.
         end_ns: Log time of the last message in ns, or None.
-        readable: ``"trajectory"``, ``"acceleration"`` or ``"no"``.
+        readable: ``"trajectory"``, ``"acceleration"`` or ``"no"`` (also for a topic
+            that cannot make a trajectory, such as static transforms or fewer
+            messages than the analysis needs samples).
         note: How to select it, or why it cannot be read.
         pairs: Transform pairs (``PARENT->CHILD``) of a TF-like topic.
     """
@@ -112,6 +122,9 @@ def _readability(info: TopicInfo) -> tuple[str, str]:
         return "no", "no messages"
     if kind.role == "accel":
         return "acceleration", "pairs with the pose topic of its namespace"
+    problem = topic_problem(info)
+    if problem is not None:
+        return "no", problem
     if kind.split == "pair":
         return "trajectory", f"one body per transform; select {info.topic}:PARENT->CHILD"
     if kind.split == "item":
@@ -119,26 +132,47 @@ def _readability(info: TopicInfo) -> tuple[str, str]:
     return "trajectory", ""
 
 
-def _pairs(columns: Any) -> tuple[str, ...]:
-    pairs = {
-        f"{columns.frames[f]}->{columns.children[c]}"
-        for f, c in zip(columns.frame.tolist(), columns.child.tolist(), strict=True)
-    }
-    return tuple(sorted(pairs))
+PairProblems = list[tuple[str, str | None]]
+
+
+def _pair_problems(columns: Columns, info: TopicInfo) -> PairProblems:
+    """Each transform pair of a TF-like topic with why it cannot make a trajectory, or None."""
+    return [
+        (label, body_problem(rows, info) or too_few_samples(len(rows)))
+        for label, rows in transform_pairs(columns)
+    ]
+
+
+def _pair_readability(pairs: PairProblems, readable: str, note: str) -> tuple[str, str]:
+    """Refine a TF-like topic's label with what its transform pairs can make."""
+    if readable != "trajectory":
+        return readable, note
+    unusable = [f"{label} ({problem})" for label, problem in pairs if problem is not None]
+    if not pairs:
+        return "no", "its messages hold no transforms"
+    if len(unusable) == len(pairs):
+        return "no", f"no transform can make a trajectory: {', '.join(unusable)}"
+    if unusable:
+        return readable, f"{note}; cannot make a trajectory: {', '.join(unusable)}"
+    return readable, note
 
 
 def _summaries(
     catalog: Mapping[str, TopicInfo],
     spans: Mapping[str, tuple[int, int]],
-    load_pairs: Any,
+    load_pairs: Callable[[TopicInfo], PairProblems | None],
 ) -> tuple[TopicSummary, ...]:
     summaries = []
     for info in catalog.values():
         readable, note = _readability(info)
         span = spans.get(info.topic)
         pairs: tuple[str, ...] = ()
-        if readable == "trajectory" and info.kind is not None and info.kind.split == "pair":
-            pairs = load_pairs(info.topic)
+        kind = info.kind
+        if info.role == "body" and info.count > 0 and kind is not None and kind.split == "pair":
+            found = load_pairs(info)
+            if found is not None:
+                pairs = tuple(label for label, _ in found)
+                readable, note = _pair_readability(found, readable, note)
         summaries.append(
             TopicSummary(
                 topic=info.topic,
@@ -173,10 +207,11 @@ def _inspect_mcap(path: Path, decode_tf: bool) -> Inspection:
                 (low, high) if old is None else (min(low, old[0]), max(high, old[1]))
             )
 
-        def load_pairs(topic: str) -> tuple[str, ...]:
+        def load_pairs(info: TopicInfo) -> PairProblems | None:
             if not decode_tf:
-                return ()
-            return _pairs(topic_columns(source, topic, where=f"{where}, topic {topic}"))
+                return None
+            here = f"{where}, topic {info.topic}"
+            return _pair_problems(topic_columns(source, info.topic, where=here), info)
 
         topics = _summaries(catalog, spans, load_pairs)
         notes = []
@@ -215,8 +250,8 @@ def _inspect_bag(path: Path, decode_tf: bool) -> Inspection:
                     else (min(old[0], timestamp), max(old[1], timestamp))
                 )
 
-        def load_pairs(topic: str) -> tuple[str, ...]:
-            return _pairs(source.columns(topic)) if decode_tf else ()
+        def load_pairs(info: TopicInfo) -> PairProblems | None:
+            return _pair_problems(source.columns(info.topic), info) if decode_tf else None
 
         topics = _summaries(catalog, spans, load_pairs)
         frenet = source.frenet_metadata()

@@ -13,6 +13,8 @@ Message types (normalised names, see :func:`normalize_type`) and what they give:
   rotation of ``child_frame_id`` in ``header.frame_id``. A TF topic holds many
   transforms; each (parent, child) pair is a body of its own, selected as
   ``"/tf:PARENT->CHILD"``. Every transform of a message holding several is kept.
+  Static transforms (on a ``tf_static`` topic, or never changing) are no
+  trajectories (see :func:`body_problem`).
 * ``nav_msgs/Odometry``: pose plus velocity. ROS puts the twist in
   ``child_frame_id`` (the body frame); the linear part is rotated into the world
   frame (``header.frame_id``) with the pose's orientation, ``v_world = R(q) v_body``.
@@ -36,12 +38,13 @@ from __future__ import annotations
 import warnings
 from collections import Counter
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass
-from typing import Any, Literal
+from dataclasses import dataclass, field
+from typing import Any, Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
+from frenet.differentiate import MIN_SAMPLES
 from frenet.errors import DataError, DataWarning, UsageError
 from frenet.trajectory import Trajectory
 from ingest.cdr_fast import Columns
@@ -54,12 +57,16 @@ __all__ = [
     "TopicInfo",
     "assemble_recording",
     "attach_acceleration",
+    "body_problem",
     "build_trajectory",
     "check_selection",
     "extract_columns",
     "kind_of",
     "normalize_type",
     "parse_selector",
+    "too_few_samples",
+    "topic_problem",
+    "transform_pairs",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -456,7 +463,7 @@ def select_time(columns: Columns, time: TimeSource, where: str) -> NDArray[np.in
             stacklevel=3,
         )
         return columns.log_ns
-    if zero.any() and columns.stamp_ns[~zero].min() > _NS_PER_DAY:
+    if zero.any() and not zero.all() and columns.stamp_ns[~zero].min() > _NS_PER_DAY:
         first = int(columns.message[np.argmax(zero)])
         raise DataError(
             f"{where}: {int(zero.sum())} of {zero.size} header stamps are zero "
@@ -486,23 +493,29 @@ def _orientation(columns: Columns, where: str) -> FloatArray | None:
 def rotate(quaternions: FloatArray, vectors: FloatArray, *, inverse: bool = False) -> FloatArray:
     """Rotate vectors (N, 3) by quaternions (N, 4), scalar last (normalised here).
 
-    ``inverse`` rotates by the conjugate (world into body axes).
+    ``inverse`` rotates by the conjugate (world into body axes). A row whose
+    quaternion is zero or not finite gives NaN.
 
     Args:
-        quaternions: Orientations (x, y, z, w), (N, 4), any non-zero norm.
+        quaternions: Orientations (x, y, z, w), (N, 4), any norm.
         vectors: Vectors, (N, 3), in any unit.
         inverse: Rotate by the conjugate instead.
 
     Returns:
         The rotated vectors, (N, 3), in the unit of ``vectors``.
     """
+    from scipy.spatial.transform import Rotation
+
     q = np.asarray(quaternions, dtype=np.float64)
-    q = q / np.linalg.norm(q, axis=1)[:, None]
-    axis = -q[:, :3] if inverse else q[:, :3]
-    v = np.asarray(vectors, dtype=np.float64)
-    # v' = v + 2 w (u x v) + 2 u x (u x v), with u the vector part.
-    twice_cross = 2.0 * np.cross(axis, v)
-    return np.asarray(v + q[:, 3:4] * twice_cross + np.cross(axis, twice_cross))
+    # Rotation.apply needs writeable vectors; trajectory arrays are read-only.
+    v = np.require(vectors, dtype=np.float64, requirements="W")
+    norm = np.linalg.norm(q, axis=1)
+    valid = np.isfinite(norm) & (norm > 0)  # Rotation.from_quat refuses the others
+    if valid.all():
+        return np.asarray(Rotation.from_quat(q).apply(v, inverse=inverse), dtype=np.float64)
+    rotated = np.full(v.shape, np.nan)
+    rotated[valid] = Rotation.from_quat(q[valid]).apply(v[valid], inverse=inverse)
+    return rotated
 
 
 def geodetic_to_enu(geodetic: FloatArray, origin: tuple[float, float, float]) -> FloatArray:
@@ -618,10 +631,7 @@ def _valid_fixes(
     columns: Columns, where: str, origin: tuple[float, float, float] | None
 ) -> tuple[Columns, tuple[float, float, float]]:
     """Drop samples without a fix and return them with the ENU origin to use."""
-    geodetic = columns.values["geodetic"]
-    valid = np.asarray(np.isfinite(geodetic).all(axis=1), dtype=bool)
-    if "status" in columns.values:
-        valid &= columns.values["status"][:, 0] >= 0
+    valid = _fix_mask(columns)
     if not valid.all():
         warnings.warn(
             f"{where}: {int((~valid).sum())} of {valid.size} fixes have no fix or NaN "
@@ -638,17 +648,22 @@ def _valid_fixes(
     return columns, origin
 
 
-def first_fix(columns: Columns) -> tuple[float, float, float] | None:
-    """Return the first valid (latitude°, longitude°, altitude m) of geodetic columns."""
-    geodetic = columns.values.get("geodetic")
-    if geodetic is None:
-        return None
-    valid = np.isfinite(geodetic).all(axis=1)
+def _fix_mask(columns: Columns) -> NDArray[np.bool_]:
+    """Which rows of geodetic columns hold a fix: finite coordinates, status not negative, (N,)."""
+    valid = np.asarray(np.isfinite(columns.values["geodetic"]).all(axis=1), dtype=bool)
     if "status" in columns.values:
         valid &= columns.values["status"][:, 0] >= 0
+    return valid
+
+
+def first_fix(columns: Columns) -> tuple[float, float, float] | None:
+    """Return the first valid (latitude°, longitude°, altitude m) of geodetic columns."""
+    if "geodetic" not in columns.values:
+        return None
+    valid = _fix_mask(columns)
     if not valid.any():
         return None
-    row = geodetic[int(np.argmax(valid))]
+    row = columns.values["geodetic"][int(np.argmax(valid))]
     return (float(row[0]), float(row[1]), float(row[2]))
 
 
@@ -826,9 +841,150 @@ def default_name(selector: str, columns: Columns | None = None) -> str:
 
 @dataclass(frozen=True)
 class _Request:
+    """One selection: a topic selector, the body name asked for, whether it was asked for."""
+
     selector: str
     name: str | None
     explicit: bool
+
+
+class _Body(NamedTuple):
+    """One body to build: the request it answers, its selector, its topic and its rows."""
+
+    request: _Request
+    selector: str
+    info: TopicInfo
+    columns: Columns
+
+    @property
+    def chosen(self) -> bool:
+        """Whether this very body was asked for (not found by default or in a whole topic)."""
+        return self.request.explicit and self.selector == self.request.selector
+
+
+class _Skip(NamedTuple):
+    """A body left out: its selector and why."""
+
+    selector: str
+    reason: str
+
+
+@dataclass
+class _Built:
+    """The trajectories built, with their absolute stamps in ns (N,) and selectors, by name.
+
+    ``chosen`` names the bodies that were asked for one by one (see :attr:`_Body.chosen`).
+    """
+
+    trajectories: dict[str, Trajectory] = field(default_factory=dict)
+    stamps: dict[str, NDArray[np.int64]] = field(default_factory=dict)
+    selectors: dict[str, str] = field(default_factory=dict)
+    chosen: set[str] = field(default_factory=set)
+
+
+class _TopicColumns:
+    """Loads each topic's columns once, until cleared."""
+
+    def __init__(self, load: Callable[[str], Columns]) -> None:
+        self._load = load
+        self._cache: dict[str, Columns] = {}
+
+    def __call__(self, topic: str) -> Columns:
+        if topic not in self._cache:
+            self._cache[topic] = self._load(topic)
+        return self._cache[topic]
+
+    def clear(self) -> None:
+        self._cache.clear()
+
+
+_TRANSFORM_KINDS = {"transform", "tf", "fox_transform", "fox_tf"}
+
+
+def _static_topic(info: TopicInfo) -> bool:
+    """Whether the topic holds static transforms by name (``/tf_static``, ``/ns/tf_static``)."""
+    kind = info.kind
+    return (
+        kind is not None
+        and kind.name in _TRANSFORM_KINDS
+        and info.topic.rstrip("/").rpartition("/")[2] == "tf_static"
+    )
+
+
+def too_few_samples(count: int, qualifier: str = "") -> str | None:
+    """Why ``count`` samples are too few for the analysis, or None if they are enough.
+
+    The analysis needs at least :data:`frenet.differentiate.MIN_SAMPLES` (7) samples.
+
+    Args:
+        count: Number of samples (or of messages, an upper bound).
+        qualifier: Words after "samples", such as ``" with a valid fix"``.
+    """
+    if count >= MIN_SAMPLES:
+        return None
+    noun = "sample" if count == 1 else "samples"
+    return f"only {count} {noun}{qualifier}, fewer than the {MIN_SAMPLES} a trajectory needs"
+
+
+def topic_problem(info: TopicInfo) -> str | None:
+    """Why a catalogued body topic cannot make a trajectory, judged without reading it.
+
+    Transforms on a ``tf_static`` topic are static; a topic with fewer messages
+    than the analysis needs samples (see :func:`too_few_samples`) is too short.
+
+    Args:
+        info: The topic.
+
+    Returns:
+        The reason, or None.
+    """
+    if _static_topic(info):
+        return f"static transforms on {info.topic}"
+    return too_few_samples(info.count)
+
+
+def body_problem(columns: Columns, info: TopicInfo) -> str | None:
+    """Why one body's rows cannot make a trajectory at all, or None.
+
+    A body cannot when every position is NaN (geodetic types: no row holds a
+    valid fix) or when it is a static transform: on a ``tf_static`` topic, or a
+    pose that never changes. Too few samples is judged apart
+    (:func:`too_few_samples`), since a recording of short bodies only is still read.
+
+    Args:
+        columns: The body's rows: one topic, or one transform pair or pose index of it.
+        info: Its topic.
+
+    Returns:
+        The reason, or None.
+    """
+    if "geodetic" in columns.values:
+        if not _fix_mask(columns).any():
+            return "no valid fix"
+    elif not np.isfinite(columns.values["position"]).all(axis=1).any():
+        return "every position is NaN"
+    if _static_topic(info):
+        return f"static transform on {info.topic}"
+    kind = info.kind
+    if kind is not None and kind.name in _TRANSFORM_KINDS and _constant_pose(columns):
+        return "static transform, its pose never changes"
+    return None
+
+
+def _constant_pose(columns: Columns) -> bool:
+    """Whether there are several rows, all with the position and orientation of the first."""
+    return len(columns) > 1 and all(
+        bool((rows == rows[0]).all())
+        for name, rows in columns.values.items()
+        if name in ("position", "orientation")
+    )
+
+
+def _short(columns: Columns) -> str | None:
+    """Why a body's rows are too few for the analysis (geodetic: valid fixes), or None."""
+    if "geodetic" in columns.values:
+        return too_few_samples(int(_fix_mask(columns).sum()), " with a valid fix")
+    return too_few_samples(len(columns))
 
 
 def _pair_labels(columns: Columns) -> list[str]:
@@ -842,8 +998,28 @@ def _pair_labels(columns: Columns) -> list[str]:
     return [f"{parent}->{child}" for parent, child in pairs]
 
 
+def _pair_rows(columns: Columns, label: str) -> Columns:
+    assert columns.child is not None
+    parent, _, child = label.partition("->")
+    frames = np.array([name == parent for name in columns.frames] or [False])
+    children = np.array([name == child for name in columns.children] or [False])
+    return columns.take(frames[columns.frame] & children[columns.child])
+
+
+def transform_pairs(columns: Columns) -> list[tuple[str, Columns]]:
+    """Split the rows of a TF-like topic by transform pair.
+
+    Args:
+        columns: The topic's columns (with ``child``).
+
+    Returns:
+        ``("PARENT->CHILD", rows)`` per pair, sorted by parent, then child.
+    """
+    return [(label, _pair_rows(columns, label)) for label in _pair_labels(columns)]
+
+
 def _split(
-    selector: str, info: TopicInfo, columns: Columns, *, explicit: bool, where: str
+    selector: str, info: TopicInfo, columns: Columns, *, where: str
 ) -> list[tuple[str, Columns]]:
     """Split a topic's columns into per-body columns by its selector."""
     topic, sub = parse_selector(selector)
@@ -860,13 +1036,9 @@ def _split(
         assert columns.child is not None
         if isinstance(sub, int):
             raise DataError(f"{where}: select a transform of {topic} as {topic}:PARENT->CHILD")
-        labels = _pair_labels(columns)
         if sub is None:
-            if len(labels) == 1 or explicit:
-                chosen = labels
-            else:
-                chosen = [label for label in labels if _pair_count(columns, label) >= 2]
-            return [(f"{topic}:{label}", _pair_rows(columns, label)) for label in chosen]
+            return [(f"{topic}:{label}", rows) for label, rows in transform_pairs(columns)]
+        labels = _pair_labels(columns)
         label = f"{sub[0]}->{sub[1]}"
         if label not in labels:
             raise DataError(
@@ -886,20 +1058,309 @@ def _split(
     return [(f"{topic}:{i}", columns.take(columns.item == i)) for i in indices]
 
 
-def _pair_rows(columns: Columns, label: str) -> Columns:
-    assert columns.child is not None
-    parent, _, child = label.partition("->")
-    frames = np.array([name == parent for name in columns.frames] or [False])
-    children = np.array([name == child for name in columns.children] or [False])
-    return columns.take(frames[columns.frame] & children[columns.child])
-
-
-def _pair_count(columns: Columns, label: str) -> int:
-    return len(_pair_rows(columns, label))
-
-
 def _namespace(topic: str) -> str:
     return topic.rstrip("/").rpartition("/")[0]
+
+
+def _requests(
+    catalog: Mapping[str, TopicInfo],
+    topics: Sequence[str] | None,
+    bodies: Mapping[str, str] | None,
+    where: str,
+) -> list[_Request]:
+    """Turn the selection into requests: named bodies, then topics; by default every topic.
+
+    Raises:
+        DataError: If nothing is selected and no topic can be read as a trajectory.
+    """
+    requests = [_Request(selector, name, True) for name, selector in (bodies or {}).items()]
+    named = {request.selector for request in requests}
+    for selector in topics or ():
+        if selector not in named:
+            requests.append(_Request(selector, None, True))
+            named.add(selector)
+    if requests:
+        return requests
+    requests = [
+        _Request(info.topic, None, False)
+        for info in catalog.values()
+        if info.role in ("body", "accel") and info.count > 0
+    ]
+    if not any(catalog[request.selector].role == "body" for request in requests):
+        listed = ", ".join(
+            f"{info.topic} ({normalize_type(info.type_name)})" for info in catalog.values()
+        )
+        raise DataError(
+            f"{where}: no topic can be read as a trajectory; topics: {listed or 'none'}"
+        )
+    return requests
+
+
+def _requested_topic(catalog: Mapping[str, TopicInfo], topic: str, where: str) -> TopicInfo:
+    """Return a requested topic's entry, or fail saying why it cannot be read."""
+    here = f"{where}, topic {topic}"
+    info = catalog.get(topic)
+    if info is None:
+        raise DataError(f"{where}: no topic {topic!r}; usable topics: {describe_usable(catalog)}")
+    if info.problem is not None:
+        raise DataError(f"{here}: {info.problem}")
+    if info.kind is None:
+        raise DataError(
+            f"{here}: message type {normalize_type(info.type_name)} cannot be read as a "
+            f"trajectory; usable topics: {describe_usable(catalog)}"
+        )
+    if info.count == 0:
+        raise DataError(f"{here}: no messages")
+    return info
+
+
+def _skip_text(skip: _Skip, selector: str) -> str:
+    """A body skipped from the topic ``selector``: the reason, after its pair or index if any."""
+    if skip.selector == selector:
+        return skip.reason
+    return f"{skip.selector.partition(':')[2]} ({skip.reason})"
+
+
+def _gather(
+    requests: Sequence[_Request],
+    catalog: Mapping[str, TopicInfo],
+    columns_of: _TopicColumns,
+    where: str,
+) -> tuple[list[_Body], list[tuple[str, bool]], list[_Skip]]:
+    """Load and split the requested topics into bodies, leaving out those that cannot be.
+
+    Returns:
+        The bodies to build; the accel topics, each with whether it was asked for;
+        the bodies skipped (see :func:`body_problem`).
+
+    Raises:
+        DataError: For a topic that cannot be read, or one asked for none of whose
+            bodies can make a trajectory.
+    """
+    bodies: list[_Body] = []
+    accel_topics: list[tuple[str, bool]] = []
+    skipped: list[_Skip] = []
+    for request in requests:
+        topic, _ = parse_selector(request.selector)
+        info = _requested_topic(catalog, topic, where)
+        if info.role == "accel":
+            accel_topics.append((topic, request.explicit))
+            continue
+        here = f"{where}, topic {topic}"
+        columns = columns_of(topic)
+        if len(columns) == 0:
+            raise DataError(f"{here}: no messages")
+        own: list[_Skip] = []
+        for selector, part in _split(request.selector, info, columns, where=here):
+            problem = body_problem(part, info)
+            if problem is None:
+                bodies.append(_Body(request, selector, info, part))
+            else:
+                own.append(_Skip(selector, problem))
+        if request.explicit and own and not any(b.request is request for b in bodies):
+            reasons = ", ".join(_skip_text(skip, request.selector) for skip in own)
+            raise DataError(
+                f"{where}, topic {request.selector}: cannot make a trajectory: {reasons}"
+            )
+        skipped += own
+    return bodies, accel_topics, skipped
+
+
+def _drop_short(bodies: list[_Body], skipped: list[_Skip]) -> list[_Body]:
+    """Leave out the bodies too short for the analysis, if another is long enough.
+
+    Bodies asked for one by one are kept, whatever their length.
+    """
+    short = [_short(body.columns) for body in bodies]
+    if all(reason is not None for reason in short):
+        return bodies
+    kept = []
+    for body, reason in zip(bodies, short, strict=True):
+        if reason is None or body.chosen:
+            kept.append(body)
+        else:
+            skipped.append(_Skip(body.selector, reason))
+    return kept
+
+
+def _unrequested_accel(
+    catalog: Mapping[str, TopicInfo], accel_topics: Sequence[tuple[str, bool]]
+) -> list[tuple[str, bool]]:
+    """The accel topics not asked for, which still join a body of their namespace."""
+    requested = {topic for topic, _ in accel_topics}
+    return [
+        (info.topic, False)
+        for info in catalog.values()
+        if info.role == "accel" and info.count > 0 and info.topic not in requested
+    ]
+
+
+def _body_name(body: _Body, frenet: Any, taken: Mapping[str, Trajectory], where: str) -> str:
+    """Name a body: as asked, else by the frenet metadata, else after its selector.
+
+    Raises:
+        DataError: If the name is taken and so are its fallbacks.
+    """
+    name = body.request.name
+    if name is None and frenet is not None:
+        name = frenet.name_for(body.selector) or frenet.name_for(body.info.topic)
+    if name is None or name in taken:
+        candidate = default_name(body.selector)
+        name = candidate if candidate not in taken else body.selector
+    if name in taken:
+        raise DataError(f"{where}: two bodies named {name!r}")
+    return name
+
+
+def _build_bodies(
+    bodies: list[_Body],
+    *,
+    frenet: Any,
+    time: TimeSource,
+    where: str,
+    enu_origin: tuple[float, float, float] | None,
+) -> _Built:
+    """Build a trajectory per body, in order, emptying ``bodies`` as it goes.
+
+    Raises:
+        DataError: For two bodies of one name or data that cannot form a trajectory.
+    """
+    built = _Built()
+    bodies.reverse()  # popped from the end, so each body's columns are freed once built
+    while bodies:
+        name = _body_name(bodies[-1], frenet, built.trajectories, where)
+        selector, info = bodies[-1].selector, bodies[-1].info
+        if bodies[-1].chosen:
+            built.chosen.add(name)
+        trajectory, stamps = build_trajectory(
+            name,
+            bodies.pop().columns,
+            type_name=info.type_name,
+            time=time,
+            where=f"{where}, topic {selector}",
+            metadata={"topic": selector, "encoding": info.encoding, "source": where},
+            enu_origin=enu_origin,
+        )
+        built.trajectories[name] = trajectory
+        built.stamps[name] = stamps
+        built.selectors[name] = selector
+    return built
+
+
+def _drop_short_built(built: _Built, skipped: list[_Skip]) -> None:
+    """Leave out the trajectories left too short once repeated stamps are dropped.
+
+    As :func:`_drop_short` does before building: only if another trajectory is
+    long enough, and keeping the bodies asked for one by one.
+    """
+    short = {
+        name: too_few_samples(len(trajectory.t), " after dropping repeated stamps")
+        for name, trajectory in built.trajectories.items()
+    }
+    if all(reason is not None for reason in short.values()):
+        return
+    for name, reason in short.items():
+        if reason is not None and name not in built.chosen:
+            skipped.append(_Skip(built.selectors.pop(name), reason))
+            del built.trajectories[name], built.stamps[name]
+
+
+def _nothing_left(
+    where: str, catalog: Mapping[str, TopicInfo], skipped: Sequence[_Skip]
+) -> DataError:
+    """The error for a selection that leaves no body to build."""
+    if skipped:
+        listed = ", ".join(f"{skip.selector} ({skip.reason})" for skip in skipped)
+        return DataError(f"{where}: no topic can make a trajectory; skipped {listed}")
+    return DataError(
+        f"{where}: no topic to read a trajectory from; usable topics: {describe_usable(catalog)}"
+    )
+
+
+def _warn_skipped(skipped: Sequence[_Skip], where: str) -> None:
+    """Warn once per topic of the bodies skipped, naming each and why."""
+    by_topic: dict[str, list[_Skip]] = {}
+    for skip in skipped:
+        by_topic.setdefault(parse_selector(skip.selector)[0], []).append(skip)
+    for topic, skips in by_topic.items():
+        warnings.warn(
+            f"{where}, topic {topic}: skipped, cannot make a trajectory: "
+            f"{', '.join(_skip_text(skip, topic) for skip in skips)}",
+            DataWarning,
+            stacklevel=3,
+        )
+
+
+def _attach_accel_topics(
+    built: _Built,
+    accel_topics: Sequence[tuple[str, bool]],
+    columns_of: _TopicColumns,
+    *,
+    accel_pairs: Mapping[str, str],
+    explicit: bool,
+    time: TimeSource,
+    where: str,
+    truncated: bool,
+) -> None:
+    """Attach each accel topic to the body it pairs with (see :func:`assemble_recording`).
+
+    Raises:
+        DataError: For an accel topic asked for that pairs with no body, or whose
+            data does not fit its body (see :func:`attach_acceleration`).
+    """
+    for accel_topic, asked in accel_topics:
+        here = f"{where}, topic {accel_topic}"
+        target = _accel_target(
+            accel_topic, accel_pairs, built.selectors, only_body=asked or not explicit
+        )
+        if target is None:
+            if explicit and not asked:
+                continue
+            if asked:
+                raise DataError(
+                    f"{here}: acceleration pairs with no pose topic; bodies read: "
+                    f"{', '.join(f'{n} ({s})' for n, s in built.selectors.items())}"
+                )
+            warnings.warn(
+                f"{here}: acceleration pairs with no pose topic and is ignored",
+                DataWarning,
+                stacklevel=3,
+            )
+            continue
+        built.trajectories[target] = attach_acceleration(
+            built.trajectories[target],
+            built.stamps[target],
+            columns_of(accel_topic),
+            time=time,
+            where=here,
+            trim=truncated,
+        )
+
+
+def _apply_masses(built: _Built, frenet: Any) -> None:
+    """Set the masses the frenet metadata records on the bodies built."""
+    # A body renamed with bodies={NAME: TOPIC} keeps the mass recorded for its topic.
+    by_topic = {info.topic: info for info in frenet.bodies.values() if info.topic}
+    for name, trajectory in built.trajectories.items():
+        info = frenet.bodies.get(name) or by_topic.get(built.selectors.get(name, ""))
+        if info is not None and info.mass_kg is not None:
+            built.trajectories[name] = trajectory.replace(mass=info.mass_kg)
+
+
+def _recording_metadata(
+    where: str, built: _Built, metadata: Mapping[str, Any] | None, frenet: Any
+) -> dict[str, Any]:
+    """The ``Recording.metadata``: source, topics read, extras, and the frenet metadata."""
+    record_metadata: dict[str, Any] = {
+        "source": where,
+        "topics": list(built.selectors.values()),
+        **(metadata or {}),
+    }
+    if frenet is not None:
+        if frenet.track is not None:
+            record_metadata["track"] = dict(frenet.track)
+        record_metadata["frenet_metadata"] = frenet.to_document()
+    return record_metadata
 
 
 def assemble_recording(
@@ -920,8 +1381,16 @@ def assemble_recording(
 
     Selection: the selectors in ``topics`` and the values of ``bodies`` (name ->
     selector); with neither, every usable topic. A TF-like topic without a pair
-    gives one body per (parent, child) pair (pairs seen only once are skipped
-    unless the topic was asked for), a ``PosesInFrame`` topic one per index.
+    gives one body per (parent, child) pair, a ``PosesInFrame`` topic one per index.
+
+    Skipping: a body that cannot make a trajectory (every position NaN, no valid
+    fix, a static transform; see :func:`body_problem`) is left out, and so, when
+    topics are found by default and another body has enough samples, is one with
+    fewer samples than the analysis needs (7, counted again once repeated stamps
+    are dropped). Each topic with bodies left out gives one
+    :class:`frenet.errors.DataWarning` naming them and why. A topic asked for none
+    of whose bodies can make a trajectory, and a selection that leaves no body,
+    are a DataError saying why.
 
     Accel pairing rule: an accel topic goes with the pose topic named in
     ``accel_pairs`` (accel topic -> pose selector or body name); else with the
@@ -950,165 +1419,45 @@ def assemble_recording(
 
     Raises:
         DataError: For a missing, empty or unreadable topic, an unknown TF pair,
-            inconsistent data or an unpaired accel topic.
+            inconsistent data, no body that can make a trajectory or an unpaired
+            accel topic.
         UsageError: For a malformed selector or an unknown time source.
     """
     from frenet.trajectory import Recording
 
     if time not in ("header", "log"):
         raise UsageError(f"unknown time source {time!r}; use 'header' or 'log'")
-    requests: list[_Request] = []
-    for body_name, selector in (bodies or {}).items():
-        requests.append(_Request(selector, body_name, True))
-    named = {request.selector for request in requests}
-    for selector in topics or ():
-        if selector not in named:
-            requests.append(_Request(selector, None, True))
-            named.add(selector)
-    explicit = bool(requests)
-    if not explicit:
-        requests = [
-            _Request(info.topic, None, False)
-            for info in catalog.values()
-            if info.role in ("body", "accel") and info.count > 0
-        ]
-        if not any(catalog[r.selector].role == "body" for r in requests):
-            listed = ", ".join(
-                f"{info.topic} ({normalize_type(info.type_name)})" for info in catalog.values()
-            )
-            raise DataError(
-                f"{where}: no topic can be read as a trajectory; topics: {listed or 'none'}"
-            )
-
-    cache: dict[str, Columns] = {}
-
-    def columns_of(topic: str) -> Columns:
-        if topic not in cache:
-            cache[topic] = load(topic)
-        return cache[topic]
-
-    body_parts: list[tuple[str | None, str, TopicInfo, Columns]] = []
-    accel_topics: list[tuple[str, bool]] = []
-    for request in requests:
-        topic, _ = parse_selector(request.selector)
-        here = f"{where}, topic {topic}"
-        info = catalog.get(topic)
-        if info is None:
-            raise DataError(
-                f"{where}: no topic {topic!r}; usable topics: {describe_usable(catalog)}"
-            )
-        if info.problem is not None:
-            raise DataError(f"{here}: {info.problem}")
-        if info.kind is None:
-            raise DataError(
-                f"{here}: message type {normalize_type(info.type_name)} cannot be read as a "
-                f"trajectory; usable topics: {describe_usable(catalog)}"
-            )
-        if info.count == 0:
-            raise DataError(f"{here}: no messages")
-        if info.role == "accel":
-            accel_topics.append((topic, request.explicit))
-            continue
-        columns = columns_of(topic)
-        if len(columns) == 0:
-            raise DataError(f"{here}: no messages")
-        for selector, part in _split(
-            request.selector, info, columns, explicit=request.explicit, where=here
-        ):
-            body_parts.append((request.name, selector, info, part))
-        del columns, part  # body_parts holds them now
-
+    requests = _requests(catalog, topics, bodies, where)
+    explicit = any(request.explicit for request in requests)
+    columns_of = _TopicColumns(load)
+    parts, accel_topics, skipped = _gather(requests, catalog, columns_of, where)
     if explicit:
-        # Accel topics not asked for still join a body of their namespace.
-        requested_accel = {topic for topic, _ in accel_topics}
-        accel_topics += [
-            (info.topic, False)
-            for info in catalog.values()
-            if info.role == "accel" and info.count > 0 and info.topic not in requested_accel
-        ]
-    if not body_parts:
-        raise DataError(
-            f"{where}: no topic to read a trajectory from; usable topics: "
-            f"{describe_usable(catalog)}"
-        )
+        accel_topics += _unrequested_accel(catalog, accel_topics)
+    parts = _drop_short(parts, skipped)
+    if not parts:
+        raise _nothing_left(where, catalog, skipped)
     if enu_origin is None:
-        fixes = (first_fix(entry[3]) for entry in body_parts)
+        fixes = (first_fix(part.columns) for part in parts)
         enu_origin = next((fix for fix in fixes if fix is not None), None)
-
-    trajectories: dict[str, Trajectory] = {}
-    stamps: dict[str, NDArray[np.int64]] = {}
-    selectors: dict[str, str] = {}
-    cache.clear()  # body columns now live in body_parts only; freed one by one below
-    body_parts.reverse()
-    while body_parts:
-        requested, selector, info = body_parts[-1][:3]
-        name: str | None = requested
-        if name is None and frenet is not None:
-            name = frenet.name_for(selector) or frenet.name_for(info.topic)
-        if name is None or name in trajectories:
-            candidate = default_name(selector)
-            name = candidate if candidate not in trajectories else selector
-        if name in trajectories:
-            raise DataError(f"{where}: two bodies named {name!r}")
-        here = f"{where}, topic {selector}"
-        trajectory, body_stamps = build_trajectory(
-            name,
-            body_parts.pop()[3],
-            type_name=info.type_name,
-            time=time,
-            where=here,
-            metadata={"topic": selector, "encoding": info.encoding, "source": where},
-            enu_origin=enu_origin,
-        )
-        trajectories[name] = trajectory
-        stamps[name] = body_stamps
-        selectors[name] = selector
-
-    for accel_topic, asked in accel_topics:
-        here = f"{where}, topic {accel_topic}"
-        target = _accel_target(
-            accel_topic, accel_pairs or {}, selectors, only_body=asked or not explicit
-        )
-        if target is None:
-            if explicit and not asked:
-                continue
-            if asked:
-                raise DataError(
-                    f"{here}: acceleration pairs with no pose topic; bodies read: "
-                    f"{', '.join(f'{n} ({s})' for n, s in selectors.items())}"
-                )
-            warnings.warn(
-                f"{here}: acceleration pairs with no pose topic and is ignored",
-                DataWarning,
-                stacklevel=2,
-            )
-            continue
-        trajectories[target] = attach_acceleration(
-            trajectories[target],
-            stamps[target],
-            columns_of(accel_topic),
-            time=time,
-            where=here,
-            trim=truncated,
-        )
-
+    columns_of.clear()  # body columns now live in parts only; freed one by one when built
+    built = _build_bodies(parts, frenet=frenet, time=time, where=where, enu_origin=enu_origin)
+    _drop_short_built(built, skipped)
+    _warn_skipped(skipped, where)
+    _attach_accel_topics(
+        built,
+        accel_topics,
+        columns_of,
+        accel_pairs=accel_pairs or {},
+        explicit=explicit,
+        time=time,
+        where=where,
+        truncated=truncated,
+    )
     if frenet is not None:
-        # A body renamed with bodies={NAME: TOPIC} keeps the mass recorded for its topic.
-        by_topic = {info.topic: info for info in frenet.bodies.values() if info.topic}
-        for name, trajectory in trajectories.items():
-            info_ = frenet.bodies.get(name) or by_topic.get(selectors.get(name, ""))
-            if info_ is not None and info_.mass_kg is not None:
-                trajectories[name] = trajectory.replace(mass=info_.mass_kg)
-    record_metadata: dict[str, Any] = {
-        "source": where,
-        "topics": list(selectors.values()),
-        **(metadata or {}),
-    }
-    if frenet is not None:
-        if frenet.track is not None:
-            record_metadata["track"] = dict(frenet.track)
-        record_metadata["frenet_metadata"] = frenet.to_document()
-    return Recording(bodies=trajectories, metadata=record_metadata)
+        _apply_masses(built, frenet)
+    return Recording(
+        bodies=built.trajectories, metadata=_recording_metadata(where, built, metadata, frenet)
+    )
 
 
 def check_selection(

@@ -120,7 +120,7 @@ def test_tf_pairs_and_unreadable_topics(mcap_files: Any) -> None:
                 "header": {"stamp": {"sec": 1, "nanosec": i}, "frame_id": parent},
                 "child_frame_id": child,
                 "transform": {
-                    "translation": {"x": 0.0, "y": 0.0, "z": 0.0},
+                    "translation": {"x": float(i), "y": 0.0, "z": 0.0},
                     "rotation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0},
                 },
             }

@@ -262,3 +262,72 @@ def test_assemble_rejects_unknown_time_source() -> None:
 def test_zero_stamp_is_kept_as_simulation_time_start() -> None:
     cols = columns([0, 10, 20], [0.0, 1.0, 2.0])
     np.testing.assert_array_equal(select_time(cols, "header", "f, /p"), [0, 10, 20])
+
+
+def test_rotate_gives_nan_for_zero_and_non_finite_quaternions() -> None:
+    from scipy.spatial.transform import Rotation
+
+    q = np.array([[0.0, 0.0, 1.0, 1.0], [0.0, 0.0, 0.0, 0.0], [np.nan, 0, 0, 1], [np.inf, 0, 0, 1]])
+    v = np.tile([1.0, 2.0, 3.0], (4, 1))
+    for inverse in (False, True):
+        rotated = rotate(q, v, inverse=inverse)
+        reference = Rotation.from_quat(q[:1])
+        expected = (reference.inv() if inverse else reference).apply(v[:1])
+        np.testing.assert_allclose(rotated[:1], expected, atol=1e-12)
+        assert np.isnan(rotated[1:]).all()
+
+
+def test_rotate_reads_read_only_arrays() -> None:
+    yaw = np.pi / 2
+    q = np.tile([0.0, 0.0, np.sin(yaw / 2), np.cos(yaw / 2)], (3, 1))
+    v = np.tile([1.0, 0.0, 0.0], (3, 1))
+    q.setflags(write=False)
+    v.setflags(write=False)
+    np.testing.assert_allclose(rotate(q, v), np.tile([0.0, 1.0, 0.0], (3, 1)), atol=1e-15)
+
+
+def test_single_zero_header_stamp_is_kept() -> None:
+    np.testing.assert_array_equal(select_time(columns([0], [0.0]), "header", "f, /p"), [0])
+
+
+def test_short_bodies_are_skipped_beside_long_ones_unless_asked_for() -> None:
+    pose = "geometry_msgs/msg/PoseStamped"
+    catalog = {
+        "/long": TopicInfo("/long", pose, "cdr", 10),
+        "/short": TopicInfo("/short", pose, "cdr", 3),
+    }
+
+    def load(topic: str) -> Columns:
+        n = 10 if topic == "/long" else 3
+        return columns(list(range(10, 10 * n + 1, 10)), [float(i) for i in range(n)])
+
+    with pytest.warns(DataWarning) as caught:
+        recording = assemble_recording(catalog, load, where="f")
+    assert recording.names == ["long"]
+    assert [str(w.message) for w in caught] == [
+        "f, topic /short: skipped, cannot make a trajectory: "
+        "only 3 samples, fewer than the 7 a trajectory needs"
+    ]
+    asked = assemble_recording(catalog, load, where="f", topics=["/long", "/short"])
+    assert asked.names == ["long", "short"]
+
+
+def test_repeated_stamps_are_counted_once() -> None:
+    pose = "geometry_msgs/msg/PoseStamped"
+    catalog = {
+        "/long": TopicInfo("/long", pose, "cdr", 10),
+        "/repeats": TopicInfo("/repeats", pose, "cdr", 8),
+    }
+
+    def load(topic: str) -> Columns:
+        if topic == "/long":
+            return columns(list(range(10, 101, 10)), [float(i) for i in range(10)])
+        return columns([10, 20] * 4, [0.0, 1.0] * 4)  # two samples, each sent four times
+
+    with pytest.warns(DataWarning) as caught:
+        recording = assemble_recording(catalog, load, where="f")
+    assert recording.names == ["long"]
+    assert str(caught[-1].message) == (
+        "f, topic /repeats: skipped, cannot make a trajectory: "
+        "only 2 samples after dropping repeated stamps, fewer than the 7 a trajectory needs"
+    )
