@@ -179,15 +179,15 @@ class BagSource:
         """The MCAP storage files of an uncompressed ROS 2 bag directory, or None."""
         if not (self.is_ros2 and self.path.is_dir()):
             return None
-        from ruamel.yaml import YAML
+        import yaml
 
         try:
-            info = YAML(typ="safe").load((self.path / "metadata.yaml").read_text())
+            info = yaml.safe_load((self.path / "metadata.yaml").read_text())
             bag = info["rosbag2_bagfile_information"]
             if bag.get("storage_identifier") != "mcap" or bag.get("compression_mode"):
                 return None
             return [self.path / Path(name).name for name in bag["relative_file_paths"]]
-        except (OSError, KeyError, TypeError, ValueError):
+        except (OSError, KeyError, TypeError, ValueError, AttributeError, yaml.YAMLError):
             return None
 
     def columns(self, topic: str, *, fast: bool = True) -> Columns:

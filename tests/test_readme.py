@@ -3,8 +3,7 @@
 The README's first two ``bash`` blocks are the quickstart: the main job (install and analyse
 the bundled sample) and the test command, which ``.ci/run`` runs itself. The first is run
 here as written, in a fresh virtual environment in a copy of the project in a temporary
-folder. pip installs from this machine's PyPI mirror when it has one, so the test needs no
-network there.
+folder, with pip configured as on the machine (its index and any local mirrors).
 """
 
 from __future__ import annotations
@@ -22,8 +21,6 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 SAMPLES = ROOT / "sample_data"
-#: This machine's PyPI mirror (a simple index on disk), used when present.
-LOCAL_INDEX = Path("/opt/pypi/simple")
 
 _FENCE = re.compile(r"^```(\w*)\n(.*?)^```", re.S | re.M)
 _LINK = re.compile(r"\]\(([^)\s]+)\)")
@@ -71,8 +68,6 @@ def test_quickstart_main_command_in_a_fresh_environment(tmp_path: Path) -> None:
         p for p in environment.get("PATH", "").split(os.pathsep) if not p.startswith(sys.prefix)
     )
     environment["PIP_NO_INPUT"] = "1"
-    if LOCAL_INDEX.is_dir():
-        environment["PIP_INDEX_URL"] = LOCAL_INDEX.as_uri()
     start = time.perf_counter()
     result = subprocess.run(
         ["bash", "-c", main],
