@@ -88,7 +88,7 @@ def _timed(preset: str, repeats: int, **options: Any) -> tuple[list[float], int,
 def _live_run(preset: str, path: Path) -> tuple[float, float]:
     """Wall time of a run streamed to ``path`` and the logger's own measured time."""
     from frenet.rerun_bridge import LiveLogger
-    from frenet.sim.command import live_sample
+    from frenet.sim.session import live_sample
 
     models: list[Any] = []
     start = time.perf_counter()

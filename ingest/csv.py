@@ -24,6 +24,8 @@ case-insensitively, surrounding spaces ignored:
   that body's first sample.
 
 Other columns are ignored (their names go to ``metadata["ignored_columns"]``).
+A track file beside the recording, ``NAME_track.json`` for ``NAME.csv`` (as ``frenet
+simulate -o NAME.csv`` writes it), becomes the recording's track.
 The separator is taken from the header line: comma, else tab, else semicolon,
 else runs of white space. Blank lines are skipped, and so are fields beyond the
 header's (such as a trailing separator).
@@ -63,7 +65,7 @@ from ingest.timebase import regularize_time
 if TYPE_CHECKING:
     import pandas as pd
 
-__all__ = ["ALIASES", "LENGTH_UNITS", "TIME_UNITS", "read_csv", "write_csv"]
+__all__ = ["ALIASES", "LENGTH_UNITS", "TIME_UNITS", "read_csv", "track_path_for", "write_csv"]
 
 FloatArray = NDArray[np.float64]
 
@@ -216,6 +218,12 @@ def read_csv(path: Path, **options: Any) -> Recording:
         for name, rows in groups.items()
     ]
     used = set(columns.values())
+    beside = track_path_for(path)
+    carried: dict[str, Any] = {}
+    if beside.is_file():
+        from frenet.track import load_track
+
+        carried = {"track": load_track(beside), "track_file": str(beside)}
     return Recording.of(
         *bodies,
         source=str(path),
@@ -224,6 +232,7 @@ def read_csv(path: Path, **options: Any) -> Recording:
         time_unit=time_unit,
         length_unit=length_unit,
         ignored_columns=[str(name).strip() for name in header if name not in used],
+        **carried,
     )
 
 
@@ -490,6 +499,11 @@ class _Table:
                 f"{part[at].item()!r} on line {self.source.line(other_row)}"
             )
         return part[0].item()
+
+
+def track_path_for(path: Path) -> Path:
+    """The track file that travels beside a CSV recording: ``NAME_track.json`` for ``NAME.csv``."""
+    return path.with_name(f"{path.stem}_track.json")
 
 
 def _default_time_unit(path: Path, column: str, raw: NDArray[Any]) -> str:

@@ -12,10 +12,13 @@ __all__ = ["add_simulate"]
 
 
 def _run_simulate(args: argparse.Namespace) -> int:
-    from frenet.sim.command import run_simulate, summary_lines, write_params
+    from frenet.cli._simulation import run_simulate
+    from frenet.sim.session import summary_lines, write_params
 
     if args.write_params:
-        written = write_params(args.preset, args.write_params)
+        written = write_params(
+            args.preset, args.write_params, sets=args.set, params=args.params, rate_hz=args.rate
+        )
         if not args.quiet:
             print(f"wrote the {args.preset} parameters to {written}")
         return EXIT_OK
@@ -66,7 +69,8 @@ def add_simulate(verbs: Any) -> None:
         "--write-params",
         type=Path,
         metavar="FILE",
-        help="write the preset's parameters (units, sources) to FILE and stop",
+        help="write the parameters this run would use (the preset's, with --params, --set and "
+        "--rate applied; units, sources) to FILE and stop",
     )
     simulate.add_argument(
         "-o",

@@ -14,7 +14,8 @@
 * :mod:`frenet.sim.wheelset_run`, :mod:`frenet.sim.bogie_run`: the free-wheelset and the
   bogie presets → :class:`~frenet.trajectory.Recording`.
 * :mod:`frenet.sim.run`: :func:`simulate` (every preset) → :class:`~frenet.trajectory.Recording`.
-* :mod:`frenet.sim.command`: the ``frenet simulate`` verb (:func:`run_simulate`).
+* :mod:`frenet.sim.session`: a run's parameter values, parameter file, summary and live view
+  (the ``frenet simulate`` verb itself is in :mod:`frenet.cli`).
 
 Example::
 
@@ -28,10 +29,10 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
-    from frenet.sim.command import run_simulate, write_params
     from frenet.sim.contact import ContactTables, contact_tables
     from frenet.sim.recording import CHANNELS
     from frenet.sim.run import PRESETS, parameter_table, simulate
+    from frenet.sim.session import write_params
 
 __all__ = [
     "CHANNELS",
@@ -39,7 +40,6 @@ __all__ = [
     "ContactTables",
     "contact_tables",
     "parameter_table",
-    "run_simulate",
     "simulate",
     "write_params",
 ]
@@ -51,8 +51,7 @@ _LAZY = {
     "parameter_table": "frenet.sim.run",
     "ContactTables": "frenet.sim.contact",
     "contact_tables": "frenet.sim.contact",
-    "run_simulate": "frenet.sim.command",
-    "write_params": "frenet.sim.command",
+    "write_params": "frenet.sim.session",
 }
 
 

@@ -411,3 +411,17 @@ def test_ground_truth_text_formats_from_the_command_line(tmp_path: Path) -> None
         np.testing.assert_allclose(frame["speed_mps"].iloc[5:-5], speed, rtol=1e-4)
     missing = frenet_cli("analyze", kitti)
     assert_one_line_error(missing, 2, "rate")
+
+
+def test_write_params_keeps_the_sets_of_the_command_line(tmp_path: Path) -> None:
+    params = tmp_path / "wheelset.yaml"
+    result = frenet_cli(
+        "simulate", "wheelset", "--set", "mass_kg=1500", "--rate", "100", "--write-params", params
+    )
+    assert result.returncode == 0, result.stderr
+    from frenet.sim.params import read_params_file
+    from frenet.sim.run import parameter_table
+
+    values = read_params_file(params, parameter_table("wheelset"))
+    assert values["mass_kg"] == 1500.0
+    assert values["sample_rate_hz"] == 100.0

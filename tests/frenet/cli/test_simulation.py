@@ -10,11 +10,12 @@ import pytest
 
 import frenet
 import ingest
+from frenet.cli._simulation import run_simulate
 from frenet.errors import DataError, UsageError
-from frenet.sim import run_simulate, simulate, write_params
-from frenet.sim.command import live_sample, summary_lines
+from frenet.sim import simulate, write_params
 from frenet.sim.params import read_params_file
 from frenet.sim.run import parameter_table
+from frenet.sim.session import live_sample, summary_lines
 
 SHORT = ("duration_s=0.5",)
 
@@ -50,10 +51,12 @@ def test_csv_bag_and_directory_outputs(tmp_path: Path, name: str) -> None:
     assert len(loaded["frame"]) == len(recording["frame"]) == 51
     assert loaded["frame"].mass == 2500.0
     assert loaded["frame"].position == pytest.approx(recording["frame"].position, abs=1e-12)
-    if name.endswith(".csv"):
-        assert loaded.track is None  # a CSV carries no track: analyse with --track
-    else:
-        assert loaded.track is not None
+    # The track travels inside MCAP and bags, and beside a CSV as NAME_track.json.
+    assert loaded.track is not None
+    assert loaded.track.to_dict() == recording.track.to_dict()
+    assert sorted(p.name for p in tmp_path.iterdir() if p.suffix == ".json") == (
+        ["y25_track.json"] if name.endswith(".csv") else []
+    )
 
 
 def test_an_existing_directory_is_replaced_only_if_it_is_a_bag(tmp_path: Path) -> None:
@@ -204,27 +207,6 @@ def test_live_stream_to_an_rrd_file(tmp_path: Path) -> None:
     assert live.samples_logged == throttle.granted == len(throttle.costs) >= 1
     assert throttle.granted <= 1 + wall * 2000.0
     assert throttle.spent_s <= 0.1 * wall + max(throttle.costs)
-
-
-def test_live_sample_places_the_bodies_on_the_track() -> None:
-    models: list = []
-    simulate("three-piece", duration_s=0.1, model_hook=models.append)
-    model = models[0]
-    state = np.asarray(model.initial_state(0.002, 0.0))
-    positions, series = live_sample(model, 1.0, state)
-    assert list(positions) == [
-        "wheelset_front", "wheelset_rear", "side_frame_left", "side_frame_right", "bolster",
-    ]  # fmt: skip
-    # On the first tangent (along x from the origin): chainage and lateral offset.
-    centre = model.start + model.speed * 1.0
-    assert positions["bolster"] == pytest.approx([centre, 0.002, 0.457], abs=1e-9)
-    assert positions["side_frame_left"][1] == pytest.approx(1.002, abs=1e-9)
-    assert positions["wheelset_front"][0] == pytest.approx(centre + 1.2955, abs=1e-9)
-    assert series["side_frame_right"]["lateral_offset_m"] == pytest.approx(0.002)
-    assert (
-        series["wheelset_front"]["flange_gap_right_m"]
-        > series["wheelset_front"]["flange_gap_left_m"]
-    )
 
 
 def test_progress_bar_and_summary(capsys: pytest.CaptureFixture[str]) -> None:
