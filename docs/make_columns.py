@@ -90,35 +90,42 @@ DETAILS: dict[str, Detail] = {
         "ṡ = |ṙ|.",
         "eq. 2.5",
         "Below the stationary threshold (1 mm/s, raised to 3 σ of the velocity noise left by "
-        "the smoothing) a sample is flagged stationary.",
+        "the smoothing at that sample) a sample is flagged stationary.",
     ),
     "accel_tangential_mps2": Detail("s̈ = t·r̈.", "eq. 2.19"),
     "accel_normal_mps2": Detail(
         "|a_n| with a_n = r̈ − s̈ t, the part of the acceleration normal to the path (= ṡ²κ).",
         "eqs. 2.14–2.15",
-        "Below the noise floor (3 σ of the acceleration noise left by the smoothing, or "
-        "1e-6 m/s²) the curvature counts as zero.",
+        "0 where it is below its resolution, max(1e-6 m/s², 5 δa_n) with δa_n its noise "
+        "(the acceleration noise left by the smoothing, and the tangential acceleration "
+        "leaking through the tangent's error); NaN where it is above that but the speed "
+        'is too uncertain to resolve κ (flag 8). See `docs/physics.md`, "What the noise '
+        'allows".',
     ),
     "curvature_1pm": Detail(
         "κ = |ṙ × r̈| / ṡ³ = |a_n| / ṡ².",
         "eq. 2.17",
-        "0 where |a_n| is below the noise floor (flag 4); NaN at stationary samples.",
+        "Reported only where resolved: its relative error √((δa_n/|a_n|)² + (2σ_v/ṡ)²) at "
+        "most 0.2. 0 where |a_n| is below its resolution and that hides no curvature above "
+        "1e-4 1/m (R = 10 km; flag 4); NaN elsewhere (flag 8: too slow, or too close to the "
+        'noise) and at stationary samples. See `docs/physics.md`, "What the noise allows".',
     ),
     "curvature_signed_1pm": Detail(
         "κ_s = σ κ with σ = sign(t_x n_y − t_y n_x): positive when the path turns left seen "
         "from above.",
         notes="The sign follows the signed normal n_s, so it does not flip with the principal "
-        "normal at inflections. See `docs/physics.md`.",
+        "normal at inflections; on a vertical motion plane (flag 16) n_s points down, so "
+        "κ_s > 0 on a crest and < 0 in a sag. See `docs/physics.md`.",
     ),
     "radius_m": Detail(
         "R = 1/κ.",
         "eq. 2.16",
-        "inf where κ = 0. In CSV output inf is written as `inf`.",
+        "inf where κ = 0, NaN where κ is unresolved. In CSV output inf is written as `inf`.",
     ),
     "torsion_1pm": Detail(
         "τ = (ṙ × r̈)·r⃛ / |ṙ × r̈|².",
-        notes="Needs the jerk r⃛, the noisiest derivative. NaN where κ ≈ 0 or the sample is "
-        "stationary.",
+        notes="Needs the jerk r⃛, the noisiest derivative. NaN where κ is zero or unresolved "
+        "or the sample is stationary.",
     ),
     "tangent_x": Detail(
         "Unit tangent t = ṙ/ṡ (dimensionless).",
@@ -132,8 +139,10 @@ DETAILS: dict[str, Detail] = {
         "eqs. 2.18, 3.3",
         _XYZ.format(stem="normal")
         + ". n_s points to the left of the motion seen from above (its horizontal part), so it "
-        "does not flip at the inflections of a hunting path. Where κ ≈ 0 it comes from the "
-        "normal-plane part of the jerk (flag 4); NaN where that vanishes too (flag 2).",
+        "does not flip at the inflections of a hunting path. Where κ = 0 it comes from the "
+        "normal-plane part of the jerk (flag 4) if that is resolved; NaN where it is not, "
+        "and where κ is unresolved (flag 2). Where its horizontal part is within 3 times "
+        "its angular error the plane is vertical and n_s points down (flag 16).",
     ),
     "normal_y": Detail("Signed unit normal n_s, y component.", "eq. 3.3"),
     "normal_z": Detail(
@@ -166,22 +175,26 @@ DETAILS: dict[str, Detail] = {
         "Zero for any path in a horizontal plane (a level circle, either way round) and for "
         "a helix about a vertical axis. Where the horizontal curvature of a path passes "
         "through zero while it still curves vertically, φ approaches ±π/2: the motion plane "
-        "is then vertical.",
+        "is then vertical, and within the noise of vertical (flag 16) φ = +π/2. NaN where "
+        "the motion plane is not resolved (flag 2): its angular error is then above 0.2 rad, "
+        "or κ is unresolved; on a straight with noise almost every sample.",
     ),
     "centrifugal_force_N": Detail(
         "|F_ic| = m ṡ² κ = m ṡ²/R.",
         "eq. 2.20",
-        _NO_MASS + " Zero where κ ≈ 0 and at stationary samples.",
+        _NO_MASS + " Zero where |a_n| is below its noise and at stationary samples; NaN "
+        "where κ is unresolved although |a_n| is above its noise.",
     ),
     "centrifugal_x_N": Detail(
-        "F_ic = m (r̈ − s̈ t) = m ṡ² κ_s n_s, the centrifugal inertia force vector.",
-        "eq. 2.20",
-        _XYZ.format(stem="centrifugal") + " (with the `_N` unit). The direction is that of "
-        "the path's centre of curvature, the direction of the centripetal acceleration, as "
-        "the seed writes it. " + _NO_MASS,
+        "F_c = −m (r̈ − s̈ t) = −m ṡ² κ_s n_s, the centrifugal inertia force vector.",
+        "eq. 2.20 (reversed)",
+        _XYZ.format(stem="centrifugal") + " (with the `_N` unit). It points away from the "
+        'path\'s centre of curvature, outward, as railway engineers read "centrifugal"; '
+        "the seed's eq. 2.20 writes the same magnitude along n, towards the centre (the "
+        "centripetal direction). " + _NO_MASS,
     ),
-    "centrifugal_y_N": Detail("F_ic, y component.", "eq. 2.20", _NO_MASS),
-    "centrifugal_z_N": Detail("F_ic, z component.", "eq. 2.20", _NO_MASS),
+    "centrifugal_y_N": Detail("F_c, y component (outward).", "eq. 2.20 (reversed)", _NO_MASS),
+    "centrifugal_z_N": Detail("F_c, z component (outward).", "eq. 2.20 (reversed)", _NO_MASS),
     "gravity_motion_plane_N": Detail(
         "F_gn = m g·n_s = −m g n_s,z = m g cosθ sinφ: the component of gravity along the "
         "signed normal, in the motion (osculating) plane.",
@@ -199,17 +212,21 @@ DETAILS: dict[str, Detail] = {
         "√(R_s g cosθ sinφ) with R_s = 1/κ_s: the speed along the path at which the "
         "motion-plane gravity component balances the whole centrifugal force.",
         "eq. 6.9 (without r_s1)",
-        "Defined only where R_s sinφ > 0 (gravity pulls towards the centre of curvature) "
-        "and the vertical part of the normal acceleration, |a_n n_z|, clears the noise floor "
-        "(elsewhere the sign of sinφ is noise); NaN elsewhere and where κ ≈ 0. With a track, "
-        "`balance_speed_frenet_mps` multiplies it by r_s1.",
+        "Defined only where κ is resolved, R_s sinφ > 0 (gravity pulls towards the centre of "
+        "curvature), the tilt |n_z| is at least 3 times the normal's angular error "
+        "(elsewhere the sign of sinφ is noise) and the value is at most 160 m/s "
+        "(`frenet.forces.BALANCE_SPEED_CEILING_MPS`, above any speed run on rails); NaN "
+        "elsewhere. With a track, `balance_speed_frenet_mps` multiplies it by r_s1.",
     ),
     "flags": Detail(
-        "Bit field: 1 stationary (t and angles undefined), 2 φ undefined (straight line at "
-        "constant speed: n, b, φ NaN), 4 zero-curvature limit used (κ = 0, the normal comes "
-        "from the jerk).",
+        "Bit field: 1 stationary (t and angles undefined), 2 φ undefined (no resolved motion "
+        "plane, e.g. a straight line: n, b, φ NaN), 4 zero-curvature limit used (κ = 0 "
+        "within the noise, the normal comes from the jerk), 8 κ unresolved (too slow, or "
+        "|a_n| too close to its noise: κ NaN), 16 vertical motion plane (the horizontal "
+        "part of n within its noise: n_s points down).",
         "ch. 3.2 (de l'Hôpital remark)",
-        "Degenerate samples never raise; the summary counts each flag.",
+        "Degenerate samples never raise; the summary counts each flag. The rules are in "
+        '`docs/physics.md`, "What the noise allows".',
     ),
     "s_track_m": Detail(
         "Chainage of the closest point of the track centreline (the foot point).",
@@ -296,8 +313,9 @@ DETAILS: dict[str, Detail] = {
         "V = r_s1 √(R_s g cosθ sinφ), the Frenet balance speed: motion-plane gravity "
         "balancing the whole centrifugal force, expressed as a forward speed.",
         "eq. 6.9",
-        "Defined where `balance_speed_path_mps` is (R_s sinφ > 0, a bank above the noise "
-        "floor); NaN elsewhere. Motion-dependent, unlike `track_balance_speed_mps`.",
+        "Defined where `balance_speed_path_mps` is (κ resolved, R_s sinφ > 0, a tilt above "
+        "its noise, at most 160 m/s); NaN elsewhere. Motion-dependent, unlike "
+        "`track_balance_speed_mps`.",
     ),
 }
 

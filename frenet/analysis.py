@@ -23,13 +23,21 @@ from numpy.typing import ArrayLike
 
 from frenet.differentiate import Derivatives, differentiate
 from frenet.errors import DataWarning, UsageError
-from frenet.forces import STANDARD_GRAVITY_MPS2, FrenetForces, frenet_forces
+from frenet.forces import (
+    BALANCE_SPEED_CEILING_MPS,
+    STANDARD_GRAVITY_MPS2,
+    FrenetForces,
+    frenet_forces,
+)
 from frenet.geometry import (
     DEFAULT_CURVATURE_FLOOR_MPS2,
+    DEFAULT_CURVATURE_TOLERANCE,
     DEFAULT_JERK_FLOOR_MPS3,
     DEFAULT_STATIONARY_SPEED_MPS,
+    DEFAULT_STRAIGHT_CURVATURE_1PM,
     FrenetFrame,
     SampleFlag,
+    SampleNoise,
     frenet_frame,
 )
 from frenet.trajectory import FloatArray, Recording, Trajectory
@@ -54,11 +62,11 @@ COLUMNS: dict[str, str] = {
     "az_mps2": "acceleration z",
     "speed_mps": "speed ṡ = |ṙ|",
     "accel_tangential_mps2": "tangential acceleration s̈ = t·r̈",
-    "accel_normal_mps2": "normal acceleration |r̈ − s̈ t| (0 below the zero-curvature floor)",
-    "curvature_1pm": "curvature κ ≥ 0",
+    "accel_normal_mps2": "normal acceleration |r̈ − s̈ t| (0 below its noise, NaN if unresolved)",
+    "curvature_1pm": "curvature κ ≥ 0 (NaN where the noise leaves it unresolved)",
     "curvature_signed_1pm": "signed curvature κ_s, positive turning left",
-    "radius_m": "radius of curvature 1/κ (inf where κ ≈ 0, NaN when stationary)",
-    "torsion_1pm": "torsion τ (NaN where κ ≈ 0)",
+    "radius_m": "radius of curvature 1/κ (inf where κ = 0, NaN when stationary or unresolved)",
+    "torsion_1pm": "torsion τ (NaN where κ is zero or unresolved)",
     "tangent_x": "unit tangent t, x",
     "tangent_y": "unit tangent t, y",
     "tangent_z": "unit tangent t, z",
@@ -72,13 +80,14 @@ COLUMNS: dict[str, str] = {
     "theta_rad": "Frenet vertical development angle θ",
     "phi_rad": "Frenet bank angle φ (signed-normal convention, in [−π/2, π/2])",
     "centrifugal_force_N": "centrifugal inertia force magnitude m ṡ²κ (NaN without mass)",
-    "centrifugal_x_N": "centrifugal inertia force m ṡ²κ_s n_s, x",
+    "centrifugal_x_N": "centrifugal inertia force −m ṡ²κ_s n_s (outward), x",
     "centrifugal_y_N": "centrifugal inertia force, y",
     "centrifugal_z_N": "centrifugal inertia force, z",
     "gravity_motion_plane_N": "gravity component along n_s, m g cosθ sinφ (NaN where φ is)",
     "unbalanced_accel_mps2": "Frenet unbalanced acceleration ṡ²κ_s − g cosθ sinφ",
     "balance_speed_path_mps": "along-path Frenet balance speed √(R_s g cosθ sinφ)",
-    "flags": "bit field: 1 stationary, 2 φ undefined, 4 zero-curvature limit used",
+    "flags": "bit field: 1 stationary, 2 φ undefined, 4 zero-curvature limit used, "
+    "8 κ unresolved, 16 vertical motion plane",
 }
 
 #: Columns added when a track is given (see :mod:`frenet.track.relative`).
@@ -103,10 +112,17 @@ TRACK_COLUMNS: dict[str, str] = {
 }
 
 
-#: Noise floors in standard deviations of the noise left by smoothing: below them a speed
-#: counts as standstill, |a_n| as zero curvature (the jerk limit is used) and the vertical
-#: part of a_n as no bank (no Frenet balance speed).
+#: Noise floors in standard deviations of the noise left by smoothing, as reported in the
+#: metadata: below them a speed counts as standstill (the geometry's own rule), |a_n| and
+#: the jerk as noise.
 NOISE_FLOOR_SIGMAS = 3.0
+#: White-noise probes used to measure the smoothers' noise gain near the record's ends,
+#: and the seed that makes them repeatable.
+_END_PROBES = 8
+_END_SEED = 20211
+#: Where the smoothing leaves more than this multiple of its interior acceleration noise
+#: (at the record's ends) it extrapolates; its bias there is no noise figure's.
+EXTRAPOLATION_GAIN = 2.0
 
 
 @dataclass(frozen=True)
@@ -123,6 +139,11 @@ class AnalysisOptions:
         jerk_floor_mps3: Normal-plane jerk below this leaves φ undefined where κ ≈ 0;
             raised likewise with the jerk noise.
         gravity_mps2: Magnitude of gravity.
+        curvature_tolerance: Largest relative error (1σ) of κ, and angular error of the
+            normal in rad, for which they are reported (:mod:`frenet.geometry`).
+        straight_curvature_1pm: Samples whose |a_n| is below its noise count as straight
+            (κ = 0) only where the noise hides no curvature above this, 1/m.
+        balance_speed_ceiling_mps: Frenet balance speeds above this are NaN, m/s.
     """
 
     smoothing: str = "auto"
@@ -131,6 +152,9 @@ class AnalysisOptions:
     curvature_floor_mps2: float = DEFAULT_CURVATURE_FLOOR_MPS2
     jerk_floor_mps3: float = DEFAULT_JERK_FLOOR_MPS3
     gravity_mps2: float = STANDARD_GRAVITY_MPS2
+    curvature_tolerance: float = DEFAULT_CURVATURE_TOLERANCE
+    straight_curvature_1pm: float = DEFAULT_STRAIGHT_CURVATURE_1PM
+    balance_speed_ceiling_mps: float = BALANCE_SPEED_CEILING_MPS
 
 
 @dataclass(frozen=True, eq=False)
@@ -207,21 +231,40 @@ class BodyAnalysis:
         traj, geo, frc = self.trajectory, self.frame, self.forces
         flags = geo.flags
         speed = geo.speed
-        arc = float(np.sum(0.5 * (speed[1:] + speed[:-1]) * np.diff(traj.t)))
+        steps = 0.5 * (speed[1:] + speed[:-1]) * np.diff(traj.t)
+        where = _Where(
+            time_s=traj.t,
+            s_m=np.concatenate(([0.0], np.cumsum(steps))),
+            s_track_m=(
+                None
+                if self.track_columns is None
+                else np.asarray(self.track_columns["s_track_m"], dtype=np.float64)
+            ),
+            samples=len(traj),
+        )
         with np.errstate(divide="ignore"):
-            radius = 1.0 / geo.curvature[np.isfinite(geo.curvature) & (geo.curvature > 0)]
+            radius = np.where(geo.curvature > 0, 1.0 / geo.curvature, np.nan)
+        radius_stats = _robust(radius, where, largest=False, prefix="radius", unit="m")
+        radius_stats.pop("radius_rms_m")
+        phi = geo.phi[np.isfinite(geo.phi)]
         return {
             "body": traj.name,
             "samples": len(traj),
             "duration_s": traj.duration,
-            "distance_m": arc,
+            "distance_m": float(np.sum(steps)),
+            "speed_median_mps": _nan_reduce(np.median, speed),
             "speed_min_mps": _nan_reduce(np.min, speed),
             "speed_max_mps": _nan_reduce(np.max, speed),
-            "radius_min_m": _nan_reduce(np.min, radius),
-            "centrifugal_force_max_N": _nan_reduce(np.max, frc.centrifugal_magnitude),
+            **radius_stats,
+            **_robust(frc.centrifugal_magnitude, where, prefix="centrifugal_force", unit="N"),
+            "phi_median_rad": _nan_reduce(np.median, phi),
+            "phi_p05_rad": float(np.percentile(phi, 5)) if phi.size else math.nan,
+            "phi_p95_rad": float(np.percentile(phi, 95)) if phi.size else math.nan,
             "phi_min_rad": _nan_reduce(np.min, geo.phi),
             "phi_max_rad": _nan_reduce(np.max, geo.phi),
-            "gravity_motion_plane_max_N": _nan_reduce(np.max, np.abs(frc.gravity_motion_plane)),
+            **_robust(
+                np.abs(frc.gravity_motion_plane), where, prefix="gravity_motion_plane", unit="N"
+            ),
             "mass_kg": math.nan if traj.mass is None else traj.mass,
             "forces": "computed" if traj.mass is not None else "no mass: force columns are NaN",
             "smoothing": self.derivatives.method,
@@ -231,7 +274,66 @@ class BodyAnalysis:
             "zero_curvature_samples": int(
                 np.count_nonzero(flags & SampleFlag.ZERO_CURVATURE_LIMIT)
             ),
+            "curvature_unresolved_samples": int(
+                np.count_nonzero(flags & SampleFlag.CURVATURE_UNRESOLVED)
+            ),
+            "vertical_plane_samples": int(np.count_nonzero(flags & SampleFlag.VERTICAL_PLANE)),
         }
+
+
+#: A maximum (or a minimum radius) is called isolated when fewer than this share of the
+#: body's samples reach half of it (twice it, for a radius): it then rests on a few
+#: samples (a pose glitch, an inflection, a joint) and the robust figures tell more.
+ISOLATED_SHARE = 0.01
+
+
+@dataclass(frozen=True, eq=False)
+class _Where:
+    """Where samples lie: time (s), arc length (m), chainage (m, or None), (N,) each."""
+
+    time_s: FloatArray
+    s_m: FloatArray
+    s_track_m: FloatArray | None
+    samples: int
+
+
+def _robust(
+    values: FloatArray, where: _Where, *, prefix: str, unit: str, largest: bool = True
+) -> dict[str, Any]:
+    """Median, 95th percentile, RMS and extreme of the finite values, with where it lies.
+
+    Keys ``{prefix}_median_{unit}``, ``_p95_``, ``_rms_`` and ``{prefix}_max_{unit}``, with
+    ``_max_time_s``, ``_max_s_m`` (arc length), ``_max_s_track_m`` (chainage, NaN without
+    a track) and ``_max_isolated`` (see :data:`ISOLATED_SHARE`); with ``largest=False``
+    the extreme is the minimum (``_min_``, and ``_p05_`` for the 5th percentile) and the
+    samples within twice it count for its support.
+    """
+    finite = np.isfinite(values)
+    kept = values[finite]
+    extreme, percentile = ("max", "p95") if largest else ("min", "p05")
+    names = [f"{prefix}_{name}_{unit}" for name in ("median", percentile, "rms", extreme)]
+    stem = f"{prefix}_{extreme}"
+    if not kept.size:
+        row: dict[str, Any] = dict.fromkeys(names, math.nan)
+        row |= {f"{stem}_time_s": math.nan, f"{stem}_s_m": math.nan}
+        return row | {f"{stem}_s_track_m": math.nan, f"{stem}_isolated": False}
+    index = int(np.flatnonzero(finite)[np.argmax(kept) if largest else np.argmin(kept)])
+    peak = float(values[index])
+    near = kept >= 0.5 * peak if largest else kept <= 2.0 * peak
+    support = np.count_nonzero(near)
+    row = {
+        names[0]: float(np.median(kept)),
+        names[1]: float(np.percentile(kept, 95 if largest else 5)),
+        names[2]: float(np.sqrt(np.mean(kept * kept))),
+        names[3]: peak,
+        f"{stem}_time_s": float(where.time_s[index]),
+        f"{stem}_s_m": float(where.s_m[index]),
+        f"{stem}_s_track_m": (
+            math.nan if where.s_track_m is None else float(where.s_track_m[index])
+        ),
+        f"{stem}_isolated": bool(peak != 0 and support < ISOLATED_SHARE * where.samples),
+    }
+    return row
 
 
 def _table(columns: Mapping[str, Any]) -> pd.DataFrame:
@@ -264,10 +366,15 @@ class Results:
 
     Attributes:
         frames: One DataFrame of per-sample columns (:data:`COLUMNS`) per body, by name.
-        summary: One row per body: samples, duration_s, distance_m, speed_min_mps,
-            speed_max_mps, radius_min_m, centrifugal_force_max_N, phi_min_rad, phi_max_rad,
-            gravity_motion_plane_max_N, mass_kg, forces (whether force columns hold
-            numbers), smoothing (the method used), noise_std_m and flag counts.
+        summary: One row per body: samples, duration_s, distance_m; robust figures first
+            and extremes after them, each extreme with where it lies (``*_time_s``,
+            ``*_s_m`` arc length, ``*_s_track_m`` chainage with a track) and whether it
+            rests on a few isolated samples (``*_isolated``, see
+            :data:`ISOLATED_SHARE`): speed (median, min, max), radius (median, 5th
+            percentile, minimum), centrifugal force and |motion-plane gravity| (median,
+            95th percentile, RMS, max), φ (median, 5th and 95th percentiles, min, max);
+            then mass_kg, forces (whether force columns hold numbers), smoothing (the
+            method used), noise_std_m and flag counts.
         metadata: The choices made (per-body differentiation method and parameters,
             thresholds) and the recording's own metadata.
         bodies: The intermediate arrays per body, for library users.
@@ -362,6 +469,102 @@ def noise_floors(options: AnalysisOptions, derivatives: Derivatives) -> dict[str
     }
 
 
+def _end_gains(derivatives: Derivatives) -> FloatArray | None:
+    """Noise gain of the smoothing near the record's ends, (3, N) for v, a, j; None if flat.
+
+    A smoother sees data on one side only near an end, so the noise it leaves there is
+    larger than in the interior (up to ≈ 8 times in the acceleration for the spline and
+    Savitzky–Golay, 12 times for the first sample of 7-point differences). The gain is
+    measured by running the same method, with the same parameters, on
+    :data:`_END_PROBES` seeded white-noise series over each end segment (three times the
+    smoother's time scale: 1/cutoff for the spline, the window for Savitzky–Golay, nine
+    samples for finite differences) and dividing the RMS of each derivative by its value
+    in the middle of the segment. Gains below 1 are raised to 1; samples beyond 1.5 time
+    scales from an end keep gain 1.
+    """
+    method, parameters, t = derivatives.method, derivatives.parameters, derivatives.t
+    count = len(t)
+    step = (float(t[-1]) - float(t[0])) / max(count - 1, 1)
+    if method == "spline":
+        scale_s, options = (
+            1.0 / float(parameters["cutoff_hz"]),
+            {
+                "cutoff_hz": parameters["cutoff_hz"],
+                "noise_std_m": 1.0,
+            },
+        )
+    elif method == "savgol":
+        scale_s, options = (
+            float(parameters["window_s"]),
+            {
+                "window": parameters["window"],
+                "polyorder": parameters["polyorder"],
+                "noise_std_m": 1.0,
+            },
+        )
+    elif method == "finite":
+        scale_s, options = 9 * step, {"points": parameters["points"]}
+    else:
+        return None
+    if not derivatives.velocity_noise_mps > 0:
+        return None
+    length = min(count, max(math.ceil(3.0 * scale_s / step) + 1, 64))
+    reach = min(math.ceil(1.5 * scale_s / step), length // 2)
+    gains = np.ones((3, count))
+    rng = np.random.default_rng(_END_SEED)
+    for segment, forward in ((slice(0, length), True), (slice(count - length, count), False)):
+        times = t[segment]
+        sums = np.zeros((3, length))
+        for _ in range(_END_PROBES):
+            probe = differentiate(times, rng.standard_normal((length, 3)), method=method, **options)
+            for row, values in enumerate((probe.velocity, probe.acceleration, probe.jerk)):
+                sums[row] += np.mean(values * values, axis=1)
+        rms = np.sqrt(sums / _END_PROBES)
+        middle = rms[:, length // 3 : length - length // 3]
+        ratio = rms / np.median(middle, axis=1, keepdims=True)
+        # A short running mean steadies the probe estimate.
+        padded = np.pad(ratio, ((0, 0), (2, 2)), mode="edge")
+        smooth = np.maximum(sum(padded[:, k : k + length] for k in range(5)) / 5.0, 1.0)
+        if forward:
+            gains[:, :reach] = np.maximum(gains[:, :reach], smooth[:, :reach])
+        else:
+            gains[:, count - reach :] = np.maximum(
+                gains[:, count - reach :], smooth[:, length - reach :]
+            )
+    return gains
+
+
+def sample_noise(derivatives: Derivatives) -> SampleNoise:
+    """Per-sample noise (1σ per axis) of a body's velocity, acceleration and jerk.
+
+    The interior values the differentiation stage reports, multiplied near the record's
+    ends by the smoothing's measured end gain (see :func:`_end_gains`). Where the
+    acceleration gain exceeds :data:`EXTRAPOLATION_GAIN` the smoother extrapolates from
+    one side and its bias, not its noise, dominates (at the start of a run from rest the
+    spline's speed is off by ~30 σ_v): σ_a and σ_j are infinite there, which leaves κ,
+    the normal and φ unresolved.
+
+    Args:
+        derivatives: The body's derivatives.
+
+    Returns:
+        σ_v in m/s, σ_a in m/s² and σ_j in m/s³, each (N,).
+    """
+    interior = np.array(
+        [
+            derivatives.velocity_noise_mps,
+            derivatives.acceleration_noise_mps2,
+            derivatives.jerk_noise_mps3,
+        ]
+    )
+    gains = _end_gains(derivatives)
+    count = len(derivatives.t)
+    values = interior[:, None] * (np.ones((3, count)) if gains is None else gains)
+    if gains is not None:
+        values[1:, gains[1] > EXTRAPOLATION_GAIN] = np.inf
+    return SampleNoise(values[0], values[1], values[2])
+
+
 def analyze_body(
     trajectory: Trajectory, options: AnalysisOptions, track: TrackModel | None = None
 ) -> BodyAnalysis:
@@ -383,20 +586,22 @@ def analyze_body(
         acceleration=trajectory.acceleration,
         **options.smoothing_options,
     )
-    floors = noise_floors(options, derivatives)
     frame = frenet_frame(
         derivatives.velocity,
         derivatives.acceleration,
         derivatives.jerk,
-        stationary_speed_mps=floors["stationary_speed_mps"],
-        curvature_floor_mps2=floors["curvature_floor_mps2"],
-        jerk_floor_mps3=floors["jerk_floor_mps3"],
+        stationary_speed_mps=options.stationary_speed_mps,
+        curvature_floor_mps2=options.curvature_floor_mps2,
+        jerk_floor_mps3=options.jerk_floor_mps3,
+        noise=sample_noise(derivatives),
+        curvature_tolerance=options.curvature_tolerance,
+        straight_curvature_1pm=options.straight_curvature_1pm,
     )
     forces = frenet_forces(
         frame,
         trajectory.mass,
         gravity_mps2=options.gravity_mps2,
-        vertical_floor_mps2=floors["curvature_floor_mps2"],
+        balance_speed_ceiling_mps=options.balance_speed_ceiling_mps,
     )
     track_columns = None
     if track is not None:

@@ -1,8 +1,9 @@
 """Frenet geometry of a trajectory: tangent, signed normal, curvature, torsion, Frenet–Euler angles.
 
 Input is the time derivatives of the position (velocity ṙ, acceleration r̈, jerk r⃛,
-each (N, 3)); output is a :class:`FrenetFrame` of per-sample arrays. Formulas (PHYSICS.md,
-seed eqs. 2.13–2.20 and 3.1 with the corrected 3.4):
+each (N, 3)) and, optionally, the noise they carry (:class:`SampleNoise`); output is a
+:class:`FrenetFrame` of per-sample arrays. Formulas (PHYSICS.md, seed eqs. 2.13–2.20 and
+3.1 with the corrected 3.4):
 
 * speed ``ṡ = |ṙ|``, tangent ``t = ṙ/ṡ``, tangential acceleration ``s̈ = t·r̈``
 * normal acceleration ``a_n = r̈ − s̈ t``, curvature ``κ = |a_n|/ṡ²``
@@ -13,15 +14,31 @@ seed eqs. 2.13–2.20 and 3.1 with the corrected 3.4):
 * ``ψ = atan2(t_y, t_x)``, ``θ = atan2(t_z, hypot(t_x, t_y))``,
   ``φ = atan2(−n_z, t_x n_y − t_y n_x)`` evaluated on ``n_s``, hence ``φ ∈ [−π/2, π/2]``
 
-Degenerate samples never raise and never warn:
+What the data can support is decided per sample from the noise σ_v, σ_a, σ_j (1σ per
+axis) of the derivatives (docs/physics.md, "What the noise allows"):
 
-* **stationary** (``ṡ`` below ``stationary_speed_mps``): t, n, b, angles and κ are NaN;
-  flagged :attr:`SampleFlag.STATIONARY`.
-* **zero curvature** (``|a_n|`` below ``curvature_floor_mps2``): κ = 0 and the normal is
-  taken from the limit, the normal-plane part of the jerk (the seed's de l'Hôpital remark);
-  flagged :attr:`SampleFlag.ZERO_CURVATURE_LIMIT`. Torsion is NaN there.
-* **undefined φ** (zero curvature and a jerk with no normal-plane part, e.g. a straight line
-  at constant speed): n, b and φ are NaN; flagged :attr:`SampleFlag.PHI_UNDEFINED`.
+* **stationary** (``ṡ`` below ``max(stationary_speed_mps, 3 σ_v)``): t, n, b, angles and κ
+  are NaN; flagged :attr:`SampleFlag.STATIONARY`.
+* **resolved curvature**: the relative error of κ,
+  ``ε_κ = √((δa_n/|a_n|)² + (2 σ_v/ṡ)²)`` with ``δa_n = √(σ_a² + (s̈ σ_v/ṡ)²)``, is at most
+  ``curvature_tolerance`` and ``|a_n| ≥ curvature_floor_mps2``. Only there κ, n, φ and
+  the torsion come from a_n.
+* **zero curvature** (``|a_n|`` below ``max(curvature_floor_mps2, δa_n/curvature_tolerance)``
+  and the largest curvature that this hides, that bound over ṡ², at most
+  ``straight_curvature_1pm``): κ = 0 and the normal is taken from the limit, the
+  normal-plane part of the jerk (the seed's de l'Hôpital remark), where that is resolved
+  to the same tolerance; flagged :attr:`SampleFlag.ZERO_CURVATURE_LIMIT`.
+* **unresolved curvature** (neither): κ, n, b and φ are NaN; flagged
+  :attr:`SampleFlag.CURVATURE_UNRESOLVED`. ``|a_n|`` is kept where it is above its noise
+  and 0 where it is below.
+* **undefined φ** (no resolved normal): n, b and φ are NaN; flagged
+  :attr:`SampleFlag.PHI_UNDEFINED`.
+* **vertical motion plane** (``|t_x n_y − t_y n_x|`` within 3 times the normal's angular
+  error): σ is taken as ``−sign(n_z)``, so that n_s points down, φ = +π/2 on a vertical
+  plane and the result does not depend on the compass heading; flagged
+  :attr:`SampleFlag.VERTICAL_PLANE`.
+
+Degenerate samples never raise and never warn.
 """
 
 from __future__ import annotations
@@ -37,6 +54,14 @@ FloatArray = NDArray[np.float64]
 DEFAULT_STATIONARY_SPEED_MPS = 1e-3
 DEFAULT_CURVATURE_FLOOR_MPS2 = 1e-6
 DEFAULT_JERK_FLOOR_MPS3 = 1e-6
+#: Largest relative error (1σ) of κ, and angular error of the normal in rad, for which
+#: they count as known: 0.2, i.e. |a_n| at least 5 times its noise.
+DEFAULT_CURVATURE_TOLERANCE = 0.2
+#: A path whose curvature the noise could hide only up to this (1/m) counts as straight
+#: (κ = 0): R = 10 km, beyond the largest radii of high-speed lines.
+DEFAULT_STRAIGHT_CURVATURE_1PM = 1e-4
+#: Noise multiples for a standstill and for a vertical motion plane.
+NOISE_SIGMAS = 3.0
 
 
 class SampleFlag(enum.IntFlag):
@@ -44,14 +69,39 @@ class SampleFlag(enum.IntFlag):
 
     Attributes:
         STATIONARY: Speed below the stationary threshold; tangent and angles undefined (1).
-        PHI_UNDEFINED: The motion plane is undefined, so the normal and φ are NaN (2).
-        ZERO_CURVATURE_LIMIT: κ ≈ 0; the normal comes from the jerk (de l'Hôpital limit) (4).
+        PHI_UNDEFINED: No resolved motion plane, so the normal, b and φ are NaN (2).
+        ZERO_CURVATURE_LIMIT: κ = 0 within the noise; the normal comes from the jerk
+            (de l'Hôpital limit) (4).
+        CURVATURE_UNRESOLVED: The noise leaves κ unknown (too slow, or |a_n| too close
+            to its noise): κ is NaN (8).
+        VERTICAL_PLANE: The horizontal part of the normal is within its noise; the sign of
+            n_s is taken from n_z (n_s points down, φ = +π/2 on a vertical plane) (16).
     """
 
     NONE = 0
     STATIONARY = 1
     PHI_UNDEFINED = 2
     ZERO_CURVATURE_LIMIT = 4
+    CURVATURE_UNRESOLVED = 8
+    VERTICAL_PLANE = 16
+
+
+@dataclass(frozen=True, eq=False)
+class SampleNoise:
+    """Noise (1σ per axis) of the derivatives, a number or one value per sample (N,).
+
+    An infinite value says that no noise figure bounds the error there (a smoother
+    extrapolating at a record's end): κ and the normal are then unresolved.
+
+    Attributes:
+        velocity_mps: Velocity noise σ_v in m/s.
+        acceleration_mps2: Acceleration noise σ_a in m/s².
+        jerk_mps3: Jerk noise σ_j in m/s³.
+    """
+
+    velocity_mps: float | FloatArray = 0.0
+    acceleration_mps2: float | FloatArray = 0.0
+    jerk_mps3: float | FloatArray = 0.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -72,6 +122,8 @@ class FrenetFrame:
         theta: vertical development angle θ in rad, (N,), in [−π/2, π/2].
         phi: Frenet bank angle φ in rad, (N,), in [−π/2, π/2].
         flags: :class:`SampleFlag` bits, (N,) int.
+        normal_error: Angular error (1σ) of the normal in rad, (N,); NaN where the
+            normal is.
     """
 
     speed: FloatArray
@@ -87,6 +139,7 @@ class FrenetFrame:
     theta: FloatArray
     phi: FloatArray
     flags: NDArray[np.int64]
+    normal_error: FloatArray
 
     @property
     def radius(self) -> FloatArray:
@@ -131,6 +184,9 @@ def frenet_frame(
     stationary_speed_mps: float = DEFAULT_STATIONARY_SPEED_MPS,
     curvature_floor_mps2: float = DEFAULT_CURVATURE_FLOOR_MPS2,
     jerk_floor_mps3: float = DEFAULT_JERK_FLOOR_MPS3,
+    noise: SampleNoise | None = None,
+    curvature_tolerance: float = DEFAULT_CURVATURE_TOLERANCE,
+    straight_curvature_1pm: float = DEFAULT_STRAIGHT_CURVATURE_1PM,
 ) -> FrenetFrame:
     """Compute the Frenet frame, curvature, torsion and Frenet–Euler angles.
 
@@ -138,11 +194,15 @@ def frenet_frame(
         velocity: ṙ in m/s, shape (N, 3).
         acceleration: r̈ in m/s², shape (N, 3).
         jerk: r⃛ in m/s³, shape (N, 3); used for torsion and the zero-curvature limit.
-        stationary_speed_mps: Speeds below this are stationary samples.
-        curvature_floor_mps2: Normal accelerations |a_n| below this count as zero
-            curvature (the noise floor); the jerk then gives the normal.
-        jerk_floor_mps3: Where κ ≈ 0, a normal-plane jerk below this leaves the
-            normal and φ undefined.
+        stationary_speed_mps: Speeds below this (or below 3 σ_v) are stationary samples.
+        curvature_floor_mps2: Smallest |a_n| that can resolve a curvature (the floor of
+            round-off for exact data), m/s².
+        jerk_floor_mps3: Smallest normal-plane jerk that can give the normal where κ = 0.
+        noise: Noise of the derivatives, per sample or one value; None for exact data.
+        curvature_tolerance: Largest relative error of κ (and angular error of n, rad)
+            for which they count as known.
+        straight_curvature_1pm: Below-noise samples count as straight (κ = 0) only where
+            the noise hides no curvature above this, 1/m; elsewhere κ is unresolved.
 
     Returns:
         The per-sample Frenet quantities.
@@ -151,48 +211,85 @@ def frenet_frame(
     a = np.asarray(acceleration, dtype=np.float64)
     j = np.asarray(jerk, dtype=np.float64)
     n_samples = v.shape[0]
+    noise = noise or SampleNoise()
+    sigma_v, sigma_a, sigma_j = (
+        np.broadcast_to(np.asarray(value, dtype=np.float64), (n_samples,))
+        for value in (noise.velocity_mps, noise.acceleration_mps2, noise.jerk_mps3)
+    )
+    tolerance = float(curvature_tolerance)
 
     speed = np.sqrt(rowdot(v, v))
-    moving = speed >= stationary_speed_mps
+    moving = speed >= np.maximum(stationary_speed_mps, NOISE_SIGMAS * sigma_v)
     still = ~moving
     flags = np.where(moving, 0, SampleFlag.STATIONARY | SampleFlag.PHI_UNDEFINED).astype(np.int64)
 
     with np.errstate(divide="ignore", invalid="ignore"):
         t_safe = v / speed[:, None]
+        # Direction error of t (rad); it also leaks s̈ into a_n.
+        tangent_error = np.where(moving, sigma_v / speed, np.inf)
     t_safe[still] = 0.0  # tangent with zeros where undefined, for the products below
 
     accel_tangential = rowdot(t_safe, a)
     normal = a - accel_tangential[:, None] * t_safe  # a_n, normalised below
     accel_normal = np.sqrt(rowdot(normal, normal))
-    curved = moving & (accel_normal >= curvature_floor_mps2)
-    straight = moving & ~curved
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        noise_an = np.hypot(sigma_a, accel_tangential * tangent_error)
+        bound_an = np.maximum(curvature_floor_mps2, noise_an / tolerance)
+        relative = np.hypot(noise_an / accel_normal, 2.0 * tangent_error)
+        curved = moving & (accel_normal >= bound_an) & (relative <= tolerance)
+        below = moving & (accel_normal < bound_an) & np.isfinite(bound_an)
+        straight = below & (bound_an / speed**2 <= straight_curvature_1pm)
+    unresolved = moving & ~curved & ~straight
     length = accel_normal.copy()
+    error = np.full(n_samples, np.nan)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        error[curved] = np.hypot(
+            np.maximum(noise_an[curved], curvature_floor_mps2) / accel_normal[curved],
+            tangent_error[curved],
+        )
 
-    curvature = np.zeros(n_samples)
+    curvature = np.full(n_samples, np.nan)
     curvature[curved] = accel_normal[curved] / speed[curved] ** 2
-    accel_normal[straight] = 0.0
-    for array in (curvature, accel_normal, accel_tangential):
-        array[still] = np.nan
+    curvature[straight] = 0.0
+    accel_normal[below] = 0.0
+    accel_normal[unresolved & ~below] = np.nan
+    accel_tangential[still] = np.nan
+    accel_normal[still] = np.nan
+    flags[unresolved] |= SampleFlag.CURVATURE_UNRESOLVED | SampleFlag.PHI_UNDEFINED
 
-    # Where κ ≈ 0 the normal comes from the normal-plane jerk (the de l'Hôpital limit).
+    # Where κ = 0 the normal comes from the normal-plane jerk (the de l'Hôpital limit).
     defined = curved.copy()
     if straight.any():
         rows = np.flatnonzero(straight)
         j_rows, t_rows = j[rows], t_safe[rows]
-        jerk_normal = j_rows - rowdot(t_rows, j_rows)[:, None] * t_rows
+        along = rowdot(t_rows, j_rows)
+        jerk_normal = j_rows - along[:, None] * t_rows
         jerk_length = np.sqrt(rowdot(jerk_normal, jerk_normal))
-        usable = jerk_length >= jerk_floor_mps3
+        noise_jn = np.hypot(sigma_j[rows], along * tangent_error[rows])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            jerk_error = np.hypot(
+                np.maximum(noise_jn, jerk_floor_mps3) / jerk_length, tangent_error[rows]
+            )
+            usable = (jerk_length >= np.maximum(jerk_floor_mps3, noise_jn / tolerance)) & (
+                jerk_error <= tolerance
+            )
         normal[rows] = jerk_normal
         length[rows] = jerk_length
+        error[rows[usable]] = jerk_error[usable]
         defined[rows[usable]] = True
         flags[rows] |= SampleFlag.ZERO_CURVATURE_LIMIT
         flags[rows[~usable]] |= SampleFlag.PHI_UNDEFINED
     normal[defined] /= length[defined, None]
     normal[~defined] = np.nan
+    error[~defined] = np.nan
 
-    # Signed normal: σ = sign(t_x n_y − t_y n_x); σ = +1 where the plane is vertical.
+    # Signed normal: σ = sign(t_x n_y − t_y n_x), or −sign(n_z) where the plane is vertical.
     lateral = t_safe[:, 0] * normal[:, 1] - t_safe[:, 1] * normal[:, 0]
-    sigma = np.where(lateral < 0.0, -1.0, 1.0)
+    with np.errstate(invalid="ignore"):
+        vertical = defined & (np.abs(lateral) <= NOISE_SIGMAS * error)
+        sigma = np.where(lateral < 0.0, -1.0, 1.0)
+        sigma[vertical] = np.where(normal[vertical, 2] > 0.0, -1.0, 1.0)
+    flags[vertical] |= SampleFlag.VERTICAL_PLANE
     normal *= sigma[:, None]
     curvature_signed = np.where(curved, curvature * sigma, curvature)
     binormal = _cross(t_safe, normal)
@@ -223,4 +320,5 @@ def frenet_frame(
         theta=theta,
         phi=phi,
         flags=flags,
+        normal_error=error,
     )

@@ -187,3 +187,33 @@ def wavy_curve(
         _stack(0.0, -lateral * w**2 * s1, -vertical * k**2 * c2, n=n),
         _stack(0.0, -lateral * w**3 * c1, vertical * k**3 * s2, n=n),
     )
+
+
+def vertical_curve(
+    radius: float,
+    speed: float,
+    heading: float,
+    sag: bool = True,
+    duration: float = 10.0,
+    rate_hz: float = 100.0,
+) -> Curve:
+    """A vertical curve in the vertical plane of compass heading ``heading`` (rad).
+
+    r(u) = R sin u e_h ± R (1 − cos u) z with e_h = (cos h, sin h, 0) and u = ω t centred
+    on t = 0, the lowest (sag, +) or highest (crest, −) point; its normal is vertical.
+    """
+    t = np.arange(-duration / 2, duration / 2, 1.0 / rate_hz)
+    t = t - t[np.argmin(np.abs(t))]
+    w = speed / radius
+    u = w * t
+    e_h = np.array([np.cos(heading), np.sin(heading), 0.0])
+    e_z = np.array([0.0, 0.0, 1.0 if sag else -1.0])
+    s, c = np.sin(u)[:, None], np.cos(u)[:, None]
+    return Curve(
+        t,
+        radius * (s * e_h + (1 - c) * e_z),
+        radius * w * (c * e_h + s * e_z),
+        radius * w**2 * (-s * e_h + c * e_z),
+        radius * w**3 * (-c * e_h - s * e_z),
+        u=u,
+    )

@@ -9,7 +9,12 @@ __all__ = ["print_hunting", "print_sections", "print_summary"]
 
 
 def print_summary(results: Any, out: TextIO) -> None:
-    """Print a readable per-body summary of :class:`frenet.analysis.Results`."""
+    """Print a readable per-body summary of :class:`frenet.analysis.Results`.
+
+    Robust figures (medians, percentiles, RMS) come first, each extreme after them with
+    the time and place it occurs; a closing note names every extreme that rests on a few
+    isolated samples (``*_isolated`` in the summary).
+    """
     for row in results.summary.to_dict(orient="records"):
         mass = row["mass_kg"]
         mass_text = "no mass given: forces not computed" if math.isnan(mass) else f"{mass:g} kg"
@@ -25,13 +30,26 @@ def print_summary(results: Any, out: TextIO) -> None:
             f"  samples              {row['samples']}",
             f"  duration             {row['duration_s']:.3f} s",
             f"  distance             {row['distance_m']:.3f} m",
-            f"  speed                {row['speed_min_mps']:.3f} … {row['speed_max_mps']:.3f} m/s",
-            f"  minimum radius       {_fixed(row['radius_min_m'], 'm', 1)}",
-            f"  max centrifugal      {_fixed(row['centrifugal_force_max_N'], 'N', 1)}",
+            f"  speed                median {_fixed(row['speed_median_mps'], 'm/s', 3)}, "
+            f"{row['speed_min_mps']:.3f} … {row['speed_max_mps']:.3f} m/s",
+            f"  radius               median {_fixed(row['radius_median_m'], 'm', 1)}, "
+            f"5 % below {_fixed(row['radius_p05_m'], 'm', 1)}",
+            f"  minimum radius       {_fixed(row['radius_min_m'], 'm', 1)}{_at(row, 'radius_min')}",
+            f"  centrifugal          median {_fixed(row['centrifugal_force_median_N'], 'N', 1)}, "
+            f"95 % below {_fixed(row['centrifugal_force_p95_N'], 'N', 1)}, "
+            f"rms {_fixed(row['centrifugal_force_rms_N'], 'N', 1)}",
+            f"  max centrifugal      {_fixed(row['centrifugal_force_max_N'], 'N', 1)}"
+            f"{_at(row, 'centrifugal_force_max')}",
+            f"  φ                    median {_degrees(row['phi_median_rad'])}, 5–95 % "
+            f"{_degrees(row['phi_p05_rad'])} … {_degrees(row['phi_p95_rad'])}",
             f"  φ range              {_degrees(row['phi_min_rad'])} … "
             f"{_degrees(row['phi_max_rad'])}",
+            f"  gravity in the motion plane  |F_gn| median "
+            f"{_fixed(row['gravity_motion_plane_median_N'], 'N', 1)}, 95 % below "
+            f"{_fixed(row['gravity_motion_plane_p95_N'], 'N', 1)}",
             f"  max gravity in the motion plane  "
-            f"{_fixed(row['gravity_motion_plane_max_N'], 'N', 1)}",
+            f"{_fixed(row['gravity_motion_plane_max_N'], 'N', 1)}"
+            f"{_at(row, 'gravity_motion_plane_max')}",
             f"  smoothing            {smoothing}, noise ≈ {row['noise_std_m'] * 1e3:.3g} mm",
         ]
         flagged = [
@@ -40,12 +58,42 @@ def print_summary(results: Any, out: TextIO) -> None:
                 ("stationary_samples", "stationary"),
                 ("phi_undefined_samples", "φ undefined"),
                 ("zero_curvature_samples", "zero-curvature limit"),
+                ("curvature_unresolved_samples", "κ unresolved"),
+                ("vertical_plane_samples", "vertical motion plane"),
             )
             if row[key]
         ]
         if flagged:
             lines.append(f"  flagged samples      {', '.join(flagged)}")
+        isolated = [
+            label
+            for key, label in (
+                ("radius_min", "minimum radius"),
+                ("centrifugal_force_max", "max centrifugal"),
+                ("gravity_motion_plane_max", "max gravity in the motion plane"),
+            )
+            if row[f"{key}_isolated"]
+        ]
+        if isolated:
+            lines.append(
+                f"  note: {', '.join(isolated)} rest{'s' if len(isolated) == 1 else ''} on "
+                "a few isolated samples (under 1 % reach half of it): read the median "
+                "and percentiles"
+            )
         print("\n".join(lines), file=out)
+
+
+def _at(row: dict[str, Any], stem: str) -> str:
+    """`` at <time> s, chainage <s> m`` (or along the path) for an extreme; "" if none."""
+    time_s, chainage = row[f"{stem}_time_s"], row[f"{stem}_s_track_m"]
+    if math.isnan(time_s):
+        return ""
+    place = (
+        f"{row[f'{stem}_s_m']:.1f} m along the path"
+        if math.isnan(chainage)
+        else f"chainage {chainage:.1f} m"
+    )
+    return f" at {time_s:.3f} s, {place}"
 
 
 def print_sections(results: Any, out: TextIO) -> None:

@@ -9,7 +9,15 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 import pytest
-from analytic_curves import circle, clothoid, helix, hunting, straight_line, tilted_circle
+from analytic_curves import (
+    circle,
+    clothoid,
+    helix,
+    hunting,
+    straight_line,
+    tilted_circle,
+    vertical_curve,
+)
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -186,23 +194,22 @@ def test_time_reparametrisation_keeps_shape_quantities(depth, frequency) -> None
 
 # ---- noisy positions: error bounds per method ------------------------------------
 # Hunting at 15 m/s (Y = 5 mm, L = 16.45 m, κ peak 7.3e-4 1/m, φ = 0 exactly), 20 s,
-# white position noise. Bounds are ~1.3× the errors measured (seeded noise) and say how
-# well κ and φ can be recovered: φ's error is about the vertical acceleration noise over
-# |a_n|, several degrees even at 1 mm.
+# white position noise. κ and φ are reported only where the noise resolves κ to 20 %
+# (|a_n| ≥ 5 times its noise, frenet.geometry): near the inflections, and at 1 cm almost
+# everywhere at 100 Hz, they are NaN. Bounds are ~1.3× the errors measured (seeded noise)
+# over the samples that carry a value, and ~0.97× the share of samples that do.
 NOISY_BOUNDS = [
-    # rate_hz, noise_m, method, κ RMS (1/m), φ RMS (deg), fraction of samples with φ defined
-    (100.0, 1e-3, "auto", 4.5e-5, 9.0, 0.99),
-    (100.0, 1e-3, "spline", 4.5e-5, 9.0, 0.99),
-    (100.0, 1e-3, "savgol", 6.5e-5, 10.0, 0.99),
-    (100.0, 1e-2, "auto", 2.7e-4, 18.0, 0.98),
-    # Savitzky–Golay's jerk is too noisy here for the zero-curvature limit: near the
-    # inflections neither a_n nor the jerk clears its noise floor, and φ is NaN (flagged).
-    (100.0, 1e-2, "savgol", 3.3e-4, 22.0, 0.75),
-    (1000.0, 1e-3, "auto", 1.7e-5, 4.5, 0.99),
-    (1000.0, 1e-3, "savgol", 2.7e-5, 5.2, 0.99),
-    (1000.0, 1e-2, "auto", 9.5e-5, 11.5, 0.99),
-    (1000.0, 1e-2, "spline", 9.5e-5, 11.5, 0.99),
-    (1000.0, 1e-2, "savgol", 1.25e-4, 14.0, 0.99),
+    # rate_hz, noise_m, method, κ RMS (1/m), φ RMS (deg), share of samples with κ and φ
+    (100.0, 1e-3, "auto", 4.3e-5, 6.5, 0.88),
+    (100.0, 1e-3, "spline", 4.3e-5, 6.5, 0.88),
+    (100.0, 1e-3, "savgol", 6.3e-5, 7.1, 0.85),
+    (100.0, 1e-2, "auto", 1.75e-4, 15.5, 0.11),
+    (100.0, 1e-2, "savgol", 1.3e-4, 16.5, 0.045),
+    (1000.0, 1e-3, "auto", 1.6e-5, 3.2, 0.97),
+    (1000.0, 1e-3, "savgol", 2.7e-5, 3.8, 0.97),
+    (1000.0, 1e-2, "auto", 9.1e-5, 8.4, 0.74),
+    (1000.0, 1e-2, "spline", 9.1e-5, 8.4, 0.74),
+    (1000.0, 1e-2, "savgol", 1.15e-4, 9.4, 0.67),
 ]
 
 
@@ -220,9 +227,103 @@ def test_noisy_hunting_error_bounds(
     trim = len(frame) // 20  # the ends carry the smoothers' boundary layers
     kappa_error = (frame["curvature_1pm"] - exact["curvature_1pm"]).to_numpy()[trim:-trim]
     phi = np.degrees(frame["phi_rad"].to_numpy()[trim:-trim])
-    assert np.sqrt(np.mean(kappa_error**2)) < kappa_rms
+    assert np.sqrt(np.nanmean(kappa_error**2)) < kappa_rms
     assert np.sqrt(np.nanmean(phi**2)) < phi_rms_deg
-    assert np.isfinite(phi).mean() > defined  # the zero-curvature limit keeps φ defined
+    assert np.isfinite(kappa_error).mean() > defined
+    assert np.isfinite(phi).mean() > defined
+    # A reported φ is within 3.5 times its 0.2 rad tolerance of the truth (0).
+    assert np.nanmax(np.abs(phi)) < np.degrees(3.5 * 0.2)
+
+
+@pytest.mark.parametrize(("rate_hz", "speed"), [(100.0, 15.0), (10.0, 10.0)])
+@pytest.mark.parametrize("noise_m", [5e-4, 5e-3])
+def test_straight_track_with_noise_has_no_motion_plane(rate_hz, speed, noise_m) -> None:  # type: ignore[no-untyped-def]
+    # A straight line has no motion plane: fewer than 1 % of the samples may carry a φ,
+    # and no motion-plane gravity may stand out of its noise, m g times the normal's
+    # angular error (3σ).
+    t = np.arange(0.0, 20.0 if rate_hz > 50 else 120.0, 1.0 / rate_hz)
+    position = np.c_[speed * t, 0.2 * speed * t, 0 * t]
+    noisy = position + np.random.default_rng(11).normal(0.0, noise_m, position.shape)
+    results = frenet.analyze_arrays(t, noisy, mass=1000.0)
+    frame = results.frames["body"]
+    assert np.isfinite(frame["phi_rad"]).mean() < 0.01
+    gravity = frame["gravity_motion_plane_N"].to_numpy()
+    noise = 1000.0 * 9.80665 * results.bodies["body"].frame.normal_error
+    shown = np.isfinite(gravity)
+    assert (np.abs(gravity[shown]) <= 3.0 * noise[shown]).all()
+    assert frame["balance_speed_path_mps"].isna().all()
+
+
+def test_stop_and_go_on_a_curve_reports_only_resolved_curvature() -> None:
+    # R = 200 m, 2 mm noise, 20 Hz; the speed drops to 0 three times. κ = |a_n|/ṡ² blows up
+    # with noise at low speed; it must be reported only where it is resolved to 20 %.
+    radius, rate_hz = 200.0, 20.0
+    t = np.arange(0.0, 60.0, 1.0 / rate_hz)
+    arc = 2.0 * (t - 20.0 / (2 * np.pi) * np.sin(2 * np.pi * t / 20.0))  # ṡ = 2 (1 − cos)
+    u = arc / radius
+    position = np.c_[radius * np.sin(u), radius * (1 - np.cos(u)), 0 * t]
+    noisy = position + np.random.default_rng(5).normal(0.0, 2e-3, position.shape)
+    results = frenet.analyze_arrays(t, noisy, mass=1000.0)
+    frame = results.frames["body"]
+    kappa = frame["curvature_1pm"].to_numpy()
+    reported = np.isfinite(kappa) & (kappa > 0)
+    error = np.abs(kappa[reported] * radius - 1.0)
+    assert reported.mean() > 0.5
+    assert np.percentile(error, 95) < 0.35
+    assert error.max() < 3.5 * 0.2
+    slow = frame["speed_mps"].to_numpy() < 0.1
+    assert not (np.isfinite(kappa) & slow).any()
+    flags = frame["flags"].to_numpy()
+    unknown = (flags & int(SampleFlag.CURVATURE_UNRESOLVED)) != 0
+    assert (unknown | ~np.isnan(kappa) | ((flags & int(SampleFlag.STATIONARY)) != 0)).all()
+    assert results.summary["radius_min_m"].iloc[0] > 0.5 * radius
+
+
+def test_exact_curve_at_walking_pace_is_never_called_straight() -> None:
+    # Exact derivatives of R = 200 m at 5 mm/s: |a_n| = 1.25e-7 m/s² is below the round-off
+    # floor, so κ cannot be resolved; it must be NaN (flagged), not zero.
+    curve = circle(radius=200.0, speed=0.005, duration=100.0, rate_hz=10.0)
+    geo = frenet.geometry.frenet_frame(curve.velocity, curve.acceleration, curve.jerk)
+    assert np.isnan(geo.curvature).all()
+    assert (geo.flags & SampleFlag.CURVATURE_UNRESOLVED).all()
+    fast = frenet.geometry.frenet_frame(curve.velocity * 100, curve.acceleration * 1e4, curve.jerk)
+    np.testing.assert_allclose(fast.curvature, 1 / 200.0, rtol=1e-9)
+
+
+def test_noisy_standstill_has_no_curvature() -> None:
+    # A robot standing still for 20 s, 2 mm noise at 100 Hz.
+    t = np.arange(0.0, 20.0, 0.01)
+    noisy = np.random.default_rng(2).normal(0.0, 2e-3, (t.size, 3)) + np.array([3.0, 4.0, 0.5])
+    results = frenet.analyze_arrays(t, noisy, mass=50.0)
+    frame = results.frames["body"]
+    assert not (frame["curvature_1pm"] > 0).any()
+    assert frame["phi_rad"].isna().all()
+    assert np.isnan(results.summary["radius_min_m"].iloc[0])
+
+
+def test_frenet_balance_speed_has_a_ceiling() -> None:
+    # A nearly straight, tilted path: √(R g sinφ) = 542 m/s is no vehicle's balance speed.
+    frame = run(tilted_circle(radius=1e5, beta=0.3, speed=20.0, duration=20.0))
+    assert frame["balance_speed_path_mps"].isna().all()
+    assert np.isfinite(frame["phi_rad"]).all()
+    balanced = run(tilted_circle(radius=400.0, beta=0.3, speed=20.0, duration=20.0))
+    assert np.isfinite(balanced["balance_speed_path_mps"]).any()
+
+
+@pytest.mark.parametrize("sag", [True, False])
+def test_sampled_vertical_curve_is_heading_independent(sag: bool) -> None:
+    # From sampled positions (finite differences): the same φ and F_gn at every heading.
+    phis, gravities = [], []
+    for heading_deg in (0.0, 30.0, 137.0, 270.0):
+        curve = vertical_curve(radius=2000.0, speed=20.0, heading=np.radians(heading_deg), sag=sag)
+        frame = run(curve)
+        phis.append(frame["phi_rad"].to_numpy())
+        gravities.append(frame["gravity_motion_plane_N"].to_numpy())
+    for phi, gravity in zip(phis, gravities, strict=True):
+        np.testing.assert_allclose(phi, np.pi / 2, atol=1e-6)
+        np.testing.assert_allclose(gravity, gravities[0], rtol=1e-9)
+    np.testing.assert_allclose(gravities[0], MASS * 9.80665 * np.cos(run(curve)["theta_rad"]),
+                               rtol=1e-9)  # fmt: skip
 
 
 def test_noisy_standstill_is_flagged_stationary() -> None:
@@ -305,3 +406,26 @@ def test_integer_nanosecond_times_are_read_as_nanoseconds() -> None:
     assert np.allclose(seconds.frames["body"]["speed_mps"], 1.0, rtol=1e-9)
     with pytest.raises(UsageError, match="unknown time_unit 'min'"):
         frenet.analyze_arrays(stamps, position, time_unit="min")
+
+
+def test_summary_leads_with_robust_figures_and_marks_an_isolated_maximum() -> None:
+    # R = 100 m at 10 m/s, 10 Hz, exact positions and one 0.3 m pose glitch: 7-point
+    # differences keep the glitch, whose centrifugal spike must not be the headline.
+    curve = circle(radius=100.0, speed=10.0, duration=60.0, rate_hz=10.0)
+    position = curve.position.copy()
+    position[300] += [0.0, 0.3, 0.0]
+    results = frenet.analyze_arrays(curve.t, position, mass=1500.0, smoothing="finite")
+    row = results.summary.iloc[0]
+    steady = 1500.0 * 10.0**2 / 100.0
+    assert row["centrifugal_force_median_N"] == pytest.approx(steady, rel=1e-6)
+    assert row["centrifugal_force_p95_N"] < 1.01 * steady
+    assert row["centrifugal_force_max_N"] > 5 * steady
+    assert row["centrifugal_force_max_isolated"]
+    assert row["centrifugal_force_max_time_s"] == pytest.approx(30.0, abs=0.15)
+    assert row["centrifugal_force_max_s_m"] == pytest.approx(300.0, abs=1.5)
+    assert np.isnan(row["centrifugal_force_max_s_track_m"])
+    assert row["radius_median_m"] == pytest.approx(100.0, rel=1e-6)
+    assert row["radius_min_isolated"]
+    # A steady curve has no isolated extreme.
+    clean = frenet.analyze_arrays(curve.t, curve.position, mass=1500.0, smoothing="finite")
+    assert not clean.summary["centrifugal_force_max_isolated"].iloc[0]

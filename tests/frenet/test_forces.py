@@ -30,13 +30,26 @@ def test_hunting_centrifugal_force_matches_klingel_within_1_percent() -> None:
     assert frc.centrifugal_magnitude.max() == pytest.approx(peak, rel=0.01)
 
 
-def test_centrifugal_vector_equals_mass_times_normal_acceleration() -> None:
+def test_centrifugal_vector_is_minus_mass_times_normal_acceleration() -> None:
     curve = tilted_circle(radius=80.0, beta=0.2, speed=12.0)
     geo, frc = forces_of(curve)
     a = curve.acceleration
     s_dd = np.einsum("ij,ij->i", geo.tangent, a)
-    np.testing.assert_allclose(frc.centrifugal, MASS * (a - s_dd[:, None] * geo.tangent), atol=1e-8)
+    # Outward: the reverse of the seed's eq. 2.20 vector m (r̈ − s̈ t), same magnitude.
+    np.testing.assert_allclose(
+        frc.centrifugal, -MASS * (a - s_dd[:, None] * geo.tangent), atol=1e-8
+    )
     np.testing.assert_allclose(frc.centrifugal_magnitude, MASS * 12.0**2 / 80.0, rtol=1e-9)
+
+
+@pytest.mark.parametrize("turn", ["left", "right"])
+def test_centrifugal_vector_points_away_from_the_centre(turn: str) -> None:
+    radius = 100.0
+    curve = circle(radius=radius, speed=10.0, turn=turn)
+    _, frc = forces_of(curve)
+    centre = np.array([0.0, radius if turn == "left" else -radius, 0.0])
+    outward = (curve.position - centre) / radius
+    np.testing.assert_allclose(frc.centrifugal, MASS * 1.0 * outward, atol=1e-8)
 
 
 def test_gravity_in_motion_plane_is_m_g_cos_theta_sin_phi() -> None:

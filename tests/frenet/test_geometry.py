@@ -16,6 +16,7 @@ from analytic_curves import (
     hunting,
     straight_line,
     tilted_circle,
+    vertical_curve,
     wavy_curve,
 )
 from hypothesis import given, settings
@@ -190,8 +191,29 @@ def test_reversing_direction_flips_signed_curvature(params) -> None:  # type: ig
     geo = frame_of(curve)
     backwards = frenet_frame(-curve.velocity, curve.acceleration, -curve.jerk)
     np.testing.assert_allclose(backwards.curvature, geo.curvature, rtol=1e-9, atol=1e-15)
-    # σ is fixed by convention (+1) where the motion plane is vertical; elsewhere it flips.
-    curved = (geo.curvature > 1e-9) & (np.abs(geo.binormal[:, 2]) > 1e-9)
+    # σ follows n_z where the motion plane is vertical (flagged); elsewhere it flips.
+    vertical = ((geo.flags | backwards.flags) & SampleFlag.VERTICAL_PLANE) != 0
+    curved = (geo.curvature > 1e-9) & ~vertical
     np.testing.assert_allclose(
         backwards.curvature_signed[curved], -geo.curvature_signed[curved], rtol=1e-9
     )
+
+
+# ---- vertical motion planes ------------------------------------------------------
+
+
+@pytest.mark.parametrize("sag", [True, False])
+def test_vertical_curve_gives_the_same_phi_at_every_heading(sag: bool) -> None:
+    # The horizontal part of n is zero up to round-off, whose sign depends on the heading:
+    # σ must come from n_z there (n_s points down), so φ = +π/2 on sag and crest alike.
+    results = []
+    for heading_deg in (0.0, 30.0, 137.0, 270.0):
+        curve = vertical_curve(radius=2000.0, speed=20.0, heading=np.radians(heading_deg), sag=sag)
+        results.append(frame_of(curve))
+    for geo in results:
+        np.testing.assert_allclose(geo.phi, np.pi / 2, atol=1e-9)
+        assert (geo.flags & SampleFlag.VERTICAL_PLANE).all()
+        np.testing.assert_allclose(geo.normal[:, 2], -np.cos(geo.theta), atol=1e-9)
+        # κ_s > 0 on a crest (centre below, along n_s), < 0 in a sag.
+        np.testing.assert_allclose(geo.curvature_signed, (-1 if sag else 1) / 2000.0, rtol=1e-9)
+        np.testing.assert_allclose(geo.phi, results[0].phi, atol=1e-12)
