@@ -272,16 +272,29 @@ DETAILS: dict[str, Detail] = {
     ),
     "forward_speed_mps": Detail("V = ṡ r_s1, the speed along the track tangent.", "eqs. 6.4, 6.7"),
     "angle_of_attack_rad": Detail(
+        "atan((x_b·L)/(x_b·T)): the yaw of the body (wheelset) against the track tangent in "
+        "the track plane, from its recorded orientation (x_b its x axis), folded into "
+        "(−π/2, π/2]; positive when x_b points left of T.",
+        "eq. 6.10 (as railway practice uses it)",
+        "The angle of attack of Nadal's limit, wear indices and EN 14363: in steady curving "
+        "the wheelset's centre follows the track (its `velocity_angle_rad` is ≈ 0) while the "
+        "wheelset stays yawed. NaN without a recorded orientation (said once in a "
+        "`DataWarning`). An axle has no front, so a body running backwards has the same "
+        "value. The seed reports 0–0.5° as typical, 1.4° at most.",
+    ),
+    "velocity_angle_rad": Detail(
         "atan2(t·L, t·T): the angle of the body's velocity to the track tangent, in the track "
-        "plane, positive when the velocity points left of T.",
-        "eq. 6.10",
-        "The seed defines it at the wheel/rail contact point with the rail tangent; the "
-        "toolkit uses the body's reference point and the centreline tangent, which is "
-        "parallel to the rails there. The seed reports 0–0.5° as typical, 1.4° at most.",
+        "plane (the drift angle), positive when the velocity points left of T.",
+        "eq. 6.10 (as the seed writes it)",
+        "The seed's eq. 6.10 writes the angle of attack with the wheel velocity; at the "
+        "body's reference point this is the drift of its centre, small once a wheelset "
+        "has settled in a curve. Before this column existed `angle_of_attack_rad` held it.",
     ),
     "yaw_relative_rad": Detail(
-        "atan2(x_b·L, x_b·T): the body x axis against the track tangent, positive left.",
-        notes="Only when orientations are recorded.",
+        "atan2(x_b·L, x_b·T): the body x axis against the track tangent, positive left, in "
+        "(−π, π].",
+        notes="Only when orientations are recorded. Equal to `angle_of_attack_rad` while the "
+        "body runs forwards (x_b·T > 0); ±π off it when it runs backwards.",
     ),
     "track_centrifugal_force_N": Detail(
         "m V² κ_t, signed like κ_t; its magnitude is the m V²/R_t of practice.",

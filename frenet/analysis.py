@@ -101,7 +101,10 @@ TRACK_COLUMNS: dict[str, str] = {
     "superelevation_m": "signed superelevation h (right rail raised +)",
     "r_s1": "cosine between trajectory and track tangents, t·T",
     "forward_speed_mps": "speed along the centreline, ṡ r_s1",
-    "angle_of_attack_rad": "angle of the body's velocity against the track tangent (left +)",
+    "angle_of_attack_rad": "yaw of the body against the track tangent, from its orientation "
+    "(left +; NaN without orientation)",
+    "velocity_angle_rad": "angle of the body's velocity against the track tangent, the drift "
+    "angle (left +)",
     "yaw_relative_rad": "body x axis against the track tangent (left +), with orientation",
     "track_centrifugal_force_N": "track-based centrifugal force m V²/R_t (signed, left +)",
     "track_gravity_N": "track-plane gravity component m g sin φ_t (signed like φ_t)",
@@ -629,6 +632,18 @@ def analyze_body(
     )
 
 
+def _warn_without_orientation(recording: Recording) -> None:
+    """Say once which bodies have no orientation, so no angle of attack (a DataWarning)."""
+    missing = [body.name for body in recording if body.orientation is None]
+    if missing:
+        warnings.warn(
+            f"no orientation recorded for {', '.join(missing)}: angle_of_attack_rad (the yaw "
+            "against the track tangent) is NaN; velocity_angle_rad holds the velocity's angle",
+            DataWarning,
+            stacklevel=3,
+        )
+
+
 def _contact_defaults(
     metadata: Mapping[str, Any], flange_threshold_m: float | None, klingel: Klingel | None
 ) -> tuple[float, Klingel | None]:
@@ -692,6 +707,8 @@ def analyze(
         track: The track the bodies ran on (preset name, file, dict or track model);
             overrides the recording's own track. With a track the frames also hold the
             :data:`TRACK_COLUMNS`, and ``Results.tables`` the track-relative summaries.
+            Bodies without a recorded orientation get a NaN angle of attack, said once
+            in a :class:`~frenet.errors.DataWarning`.
         flange_threshold_m: Lateral offset counted as flange contact in the summaries, m
             (default: the simulated flangeway clearance, else
             :data:`frenet.summaries.DEFAULT_FLANGE_THRESHOLD_M`).
@@ -704,6 +721,9 @@ def analyze(
     Raises:
         DataError: If a trajectory is too short for the differentiation method.
         UsageError: If the method, an option or a body name is unknown.
+
+    Warns:
+        DataWarning: Once, naming the bodies without orientation, when a track is given.
     """
     recording = Recording.of(data) if isinstance(data, Trajectory) else data
     recording = recording.with_masses(_masses_for(recording, mass))
@@ -718,6 +738,8 @@ def analyze(
     from frenet.track import resolve_track
 
     track_model = resolve_track(track if track is not None else recording.track)
+    if track_model is not None:
+        _warn_without_orientation(recording)
     bodies = {body.name: analyze_body(body, options, track_model) for body in recording}
     frames = {name: body.to_frame() for name, body in bodies.items()}
     summary = pd.DataFrame([body.summary() for body in bodies.values()])

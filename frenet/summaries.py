@@ -99,6 +99,7 @@ SUMMARY_QUANTITIES: tuple[str, ...] = (
     "track_balance_speed_mps",
     "lateral_offset_m",
     "angle_of_attack_rad",
+    "velocity_angle_rad",
     "curvature_1pm",
     "track_curvature_1pm",
 )
@@ -138,6 +139,8 @@ SECTION_TABLE_COLUMNS: dict[str, tuple[str, str]] = {
     "track_gravity_max_N": ("track_gravity_N", "abs_max"),
     "angle_of_attack_mean_rad": ("angle_of_attack_rad", "mean"),
     "angle_of_attack_abs_max_rad": ("angle_of_attack_rad", "abs_max"),
+    "velocity_angle_mean_rad": ("velocity_angle_rad", "mean"),
+    "velocity_angle_abs_max_rad": ("velocity_angle_rad", "abs_max"),
     "lateral_offset_abs_max_m": ("lateral_offset_m", "abs_max"),
     "flange_force_left_max_N": ("flange_force_left_N", "max"),
     "flange_force_right_max_N": ("flange_force_right_N", "max"),

@@ -17,10 +17,15 @@ Boocock's cant deficiency). Columns, each (N,):
 ``superelevation_m``            signed superelevation h, m (+: right rail raised)
 ``r_s1``                        t·T, cosine between the trajectory and track tangents
 ``forward_speed_mps``           V = ṡ r_s1, speed along the track tangent, m/s (6.4, 6.7)
-``angle_of_attack_rad``         angle of the velocity to T in the track plane,
-                                atan2(t·L, t·T), rad; + when the velocity points left of T
+``angle_of_attack_rad``         yaw of the body (wheelset) against T in the track plane,
+                                from its orientation: the angle of the body x axis's line
+                                to T, atan((x_b·L)/(x_b·T)) in (−π/2, π/2], rad; + when
+                                x_b points left of T; NaN without orientations
+``velocity_angle_rad``          angle of the velocity to T in the track plane (the drift
+                                angle), atan2(t·L, t·T), rad; + when the velocity points
+                                left of T
 ``yaw_relative_rad``            (with orientations) body x axis to T in the track plane,
-                                atan2(x_b·L, x_b·T), rad; + left
+                                atan2(x_b·L, x_b·T) in (−π, π], rad; + left
 ``track_centrifugal_force_N``   m V² κ_t, N (signed like κ_t; magnitude m V²/R_t)
 ``track_gravity_N``             m g sin φ_t, N (signed like φ_t)
 ``track_balance_speed_mps``     √(g R_t tan φ_t), m/s, where R_t tan φ_t > 0, else NaN
@@ -30,10 +35,15 @@ Boocock's cant deficiency). Columns, each (N,):
 ``unbalanced_lateral_accel_mps2``  V² κ_t cos φ_t − g sin φ_t, m/s², along L
 ==============================  ==========================================================
 
-The angle of attack of seed eq. 6.10 is the angle between the wheel velocity and the rail
-tangent at the contact point; here the body's reference point velocity and the centreline
-tangent at the foot point are used (the rail tangents are parallel to it there). Force
-columns are NaN without a mass; with a NaN chainage (beyond the ends) every column is NaN.
+The angle of attack is the wheelset's yaw against the track tangent, as railway practice
+uses it (Nadal's limit with angle of attack, wear indices, EN 14363): in steady curving a
+wheelset's centre follows the track (its velocity angle is ≈ 0) while the wheelset itself
+stays yawed. Seed eq. 6.10 writes it as the angle of the wheel velocity to the rail, which
+is the velocity angle here; the two differ by the drift of the centre. The centreline
+tangent at the foot point stands for the rail tangents (parallel to it there). The angle
+of attack folds the yaw into (−π/2, π/2]: an axle has no front, so a body running
+backwards has the same angle of attack as one running forwards. Force columns are NaN
+without a mass; with a NaN chainage (beyond the ends) every column is NaN.
 """
 
 from __future__ import annotations
@@ -63,6 +73,7 @@ TRACK_RELATIVE_COLUMNS = (
     "r_s1",
     "forward_speed_mps",
     "angle_of_attack_rad",
+    "velocity_angle_rad",
     "yaw_relative_rad",
 )
 #: Columns of :func:`track_forces`, in order.
@@ -112,7 +123,8 @@ def track_relative(
         tangent: Unit trajectory tangent t, (N, 3), NaN where undefined; None to take
             ``velocity/|velocity|`` (NaN below 1e-3 m/s).
         orientation: Body orientations as quaternions (x, y, z, w), (N, 4), or None
-            (then there is no ``yaw_relative_rad`` column).
+            (then ``angle_of_attack_rad`` is NaN and there is no ``yaw_relative_rad``
+            column).
         max_offset_m: Largest accepted distance from the centreline in m.
 
     Raises:
@@ -150,6 +162,7 @@ def track_relative(
         "superelevation_m",
         "r_s1",
         "angle_of_attack_rad",
+        "velocity_angle_rad",
     ]
     if body_x is not None:
         names.append("yaw_relative_rad")
@@ -163,10 +176,15 @@ def track_relative(
         values["superelevation_m"][rows] = state.superelevation_m
         along = rowdot(unit[rows], state.tangent)
         values["r_s1"][rows] = along
-        values["angle_of_attack_rad"][rows] = np.arctan2(rowdot(unit[rows], state.lateral), along)
+        values["velocity_angle_rad"][rows] = np.arctan2(rowdot(unit[rows], state.lateral), along)
         if body_x is not None:
-            values["yaw_relative_rad"][rows] = np.arctan2(
-                rowdot(body_x[rows], state.lateral), rowdot(body_x[rows], state.tangent)
+            x_lateral = rowdot(body_x[rows], state.lateral)
+            x_along = rowdot(body_x[rows], state.tangent)
+            values["yaw_relative_rad"][rows] = np.arctan2(x_lateral, x_along)
+            # The line of x_b against T: fold the yaw into (−π/2, π/2].
+            backwards = np.where(x_along < 0.0, -1.0, 1.0)
+            values["angle_of_attack_rad"][rows] = np.arctan2(
+                backwards * x_lateral, backwards * x_along
             )
     columns.update(values)
     columns["forward_speed_mps"] = speed * values["r_s1"]

@@ -429,3 +429,22 @@ def test_summary_leads_with_robust_figures_and_marks_an_isolated_maximum() -> No
     # A steady curve has no isolated extreme.
     clean = frenet.analyze_arrays(curve.t, curve.position, mass=1500.0, smoothing="finite")
     assert not clean.summary["centrifugal_force_max_isolated"].iloc[0]
+
+
+def test_missing_orientation_is_said_once_and_leaves_the_angle_of_attack_nan() -> None:
+    import warnings
+
+    from frenet.track import get_track
+
+    state = get_track("seed-300m").evaluate(np.linspace(100.0, 160.0, 200))
+    t = np.linspace(0.0, 60.0 / 15.0, 200)
+    bodies = [Trajectory(name=name, t=t, position=state.position) for name in ("a", "b")]
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        results = frenet.analyze(Recording.of(*bodies), track="seed-300m", smoothing="finite")
+    said = [w for w in caught if issubclass(w.category, frenet.DataWarning)]
+    assert len(said) == 1
+    assert "no orientation recorded for a, b" in str(said[0].message)
+    for frame in results.frames.values():
+        assert frame["angle_of_attack_rad"].isna().all()
+        assert np.isfinite(frame["velocity_angle_rad"]).all()

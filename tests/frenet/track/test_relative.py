@@ -43,7 +43,8 @@ def test_body_following_the_canted_centreline(seed: Track, away_from_joints) -> 
     assert np.abs(columns["r_s1"][steady] - 1.0).max() < 1e-9
     # In the spirals the banking frame rolls, so the point above moves a little sideways.
     assert np.abs(columns["r_s1"][clear] - 1.0).max() < 1e-6
-    np.testing.assert_allclose(columns["angle_of_attack_rad"][steady], 0.0, atol=1e-7)
+    np.testing.assert_allclose(columns["velocity_angle_rad"][steady], 0.0, atol=1e-7)
+    assert np.isnan(columns["angle_of_attack_rad"]).all()  # no orientation
     bank = columns["track_bank_rad"]
     in_curve = (s > 90) & (s < 180)
     np.testing.assert_allclose(bank[in_curve], np.arctan(0.0762 / 1.435), rtol=1e-12)
@@ -121,10 +122,42 @@ def test_angle_of_attack_and_relative_yaw_are_signed_left(seed: Track, angle: fl
     matrices = np.stack([body_x, np.cross(state.up, body_x), state.up], axis=2)
     quaternions = Rotation.from_matrix(matrices).as_quat()  # scalar-last
     columns = track_relative(seed, state.position, velocity, orientation=quaternions)
-    np.testing.assert_allclose(columns["angle_of_attack_rad"], angle, atol=1e-12)
+    np.testing.assert_allclose(columns["velocity_angle_rad"], angle, atol=1e-12)
+    np.testing.assert_allclose(columns["angle_of_attack_rad"], yaw, atol=1e-12)
     np.testing.assert_allclose(columns["yaw_relative_rad"], yaw, atol=1e-12)
     np.testing.assert_allclose(columns["r_s1"], np.cos(angle), atol=1e-12)
     np.testing.assert_allclose(columns["forward_speed_mps"], 12.0 * np.cos(angle), atol=1e-11)
+
+
+def _quaternions(body_x: np.ndarray, up: np.ndarray) -> np.ndarray:
+    matrices = np.stack([body_x, np.cross(up, body_x), up], axis=2)
+    return Rotation.from_matrix(matrices).as_quat()  # scalar-last
+
+
+def test_angle_of_attack_is_the_yaw_in_steady_curving(seed: Track) -> None:
+    # The wheelset's centre follows the curve (velocity along T) while the wheelset is yawed
+    # by −0.242° against it: the angle of attack is the yaw, the velocity angle is zero.
+    state = seed.evaluate(np.linspace(100.0, 170.0, 8))
+    yaw = np.radians(-0.242)
+    body_x = np.cos(yaw) * state.tangent + np.sin(yaw) * state.lateral
+    columns = track_relative(
+        seed, state.position, 17.4 * state.tangent, orientation=_quaternions(body_x, state.up)
+    )
+    np.testing.assert_allclose(columns["angle_of_attack_rad"], yaw, atol=1e-12)
+    np.testing.assert_allclose(columns["velocity_angle_rad"], 0.0, atol=1e-12)
+
+
+def test_angle_of_attack_of_a_body_running_backwards(seed: Track) -> None:
+    # An axle has no front: x_b against −T gives the same angle of the line, folded.
+    state = seed.evaluate([135.0])
+    yaw = 0.01
+    body_x = -(np.cos(yaw) * state.tangent + np.sin(yaw) * state.lateral)
+    columns = track_relative(
+        seed, state.position, -10.0 * state.tangent, orientation=_quaternions(body_x, state.up)
+    )
+    assert columns["angle_of_attack_rad"][0] == pytest.approx(yaw, abs=1e-12)
+    assert abs(columns["yaw_relative_rad"][0]) == pytest.approx(np.pi - yaw, abs=1e-12)
+    assert abs(columns["velocity_angle_rad"][0]) == pytest.approx(np.pi, abs=1e-12)
 
 
 def test_given_tangent_and_stationary_samples(seed: Track) -> None:
@@ -132,7 +165,7 @@ def test_given_tangent_and_stationary_samples(seed: Track) -> None:
     velocity = np.array([[0.0, 0.0, 0.0], 3.0 * state.tangent[1]])
     columns = track_relative(seed, state.position, velocity)
     assert np.isnan(columns["r_s1"][0])
-    assert np.isnan(columns["angle_of_attack_rad"][0])
+    assert np.isnan(columns["velocity_angle_rad"][0])
     assert columns["r_s1"][1] == pytest.approx(1.0, abs=1e-15)
     tangent = np.array([state.tangent[0], [np.nan] * 3])
     given = track_relative(seed, state.position, velocity, tangent=tangent)
@@ -154,7 +187,7 @@ def test_samples_beyond_the_track_get_nan_columns(seed: Track) -> None:
         "track_curvature_1pm",
         "r_s1",
         "forward_speed_mps",
-        "angle_of_attack_rad",
+        "velocity_angle_rad",
     ):
         assert np.isnan(columns[name][0]), name
         assert np.isfinite(columns[name][1]), name
