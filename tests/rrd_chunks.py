@@ -32,3 +32,52 @@ def rows(batches: list[pa.RecordBatch]) -> int:
 
 def scalars(batches: list[pa.RecordBatch]) -> np.ndarray:
     return np.array([np.nan if v is None else v[0] for v in column(batches, "Scalars:scalars")])
+
+
+def read_blueprint(path: Path) -> dict[str, dict[str, Any]]:
+    """Entity path → {component column → its last value} of the recording's last blueprint."""
+    reader = RrdReader(path)
+    found: dict[str, dict[str, Any]] = {}
+    for chunk in reader.stream(store=reader.blueprints()[-1]):
+        batch = chunk.to_record_batch()
+        fields = found.setdefault(chunk.entity_path, {})
+        for name in batch.schema.names:
+            if ":" in name and batch.num_rows:
+                fields[name] = batch.column(name).to_pylist()[-1]
+    return found
+
+
+def views(blueprint: dict[str, dict[str, Any]]) -> list[dict[str, Any]]:
+    """The blueprint's views: class, name, origin, contents, y range, eye and overrides."""
+    found = []
+    for path, fields in blueprint.items():
+        if "ViewBlueprint:class_identifier" not in fields:
+            continue
+
+        def part(name: str, field: str, root: str = path) -> Any:
+            value = blueprint.get(f"{root}/{name}", {}).get(field)
+            return value[0] if isinstance(value, list) and len(value) == 1 else value
+
+        overrides: dict[str, dict[str, Any]] = {}
+        prefix = f"{path}/ViewContents/overrides"
+        for key, values in blueprint.items():
+            if key.startswith(prefix) and "/visualizers/" in key:
+                entity = key[len(prefix) : key.index("/visualizers/")]
+                overrides.setdefault(entity, {}).update(
+                    {name: value for name, value in values.items() if "Visualizer" not in name}
+                )
+        found.append(
+            {
+                "class": fields["ViewBlueprint:class_identifier"][0],
+                "name": (fields.get("ViewBlueprint:display_name") or [None])[0],
+                "origin": fields["ViewBlueprint:space_origin"][0],
+                "contents": blueprint.get(f"{path}/ViewContents", {}).get("ViewContents:query"),
+                "range": part("ScalarAxis", "ScalarAxis:range"),
+                "eye": {
+                    name.partition(":")[2]: value
+                    for name, value in blueprint.get(f"{path}/EyeControls3D", {}).items()
+                },
+                "overrides": overrides,
+            }
+        )
+    return found

@@ -22,19 +22,39 @@ Entity layout (``{body}`` is the escaped body name):
 ``/world/bodies/{body}/position``      current position, a point over time
 ``/world/bodies/{body}/frenet_frame``  t (red), n_s (green), b (blue) on the current sample,
                                        each :attr:`RerunOptions.frame_arrow_m` long
-``/world/bodies/{body}/forces``        centrifugal force m ṡ² κ_s n_s (orange) and the
-                                       motion-plane gravity component m g cosθ sinφ n_s
-                                       (purple), scaled by :attr:`RerunOptions.
-                                       force_arrow_m_per_kilonewton` (default 1 m per kN)
+``/world/bodies/{body}/forces``        the centrifugal force drawn outward,
+                                       −sign(κ_s) m ṡ²/R n_s (orange), the motion-plane
+                                       gravity component m g cosθ sinφ n_s (violet) and
+                                       their sum (white), from 0.5 m (sum 0.8 m) above the
+                                       body, :attr:`RerunOptions.force_arrow_m_per_kilonewton`
+                                       long per kN: at balance orange and violet are equal
+                                       and opposite
 ``/series/{body}/{plot}/{series}``     time series, one entity per series (see
-                                       :data:`SERIES_PLOTS`); angles in degrees
-``/info``                              Markdown: scales, timelines and what was decimated
+                                       :data:`SERIES_PLOTS`); angles in degrees, offsets in
+                                       mm; ``bank_deg/flagged`` marks the samples whose φ
+                                       is not shown
+``/info``                              Markdown notes: views, colours, scales, ranges,
+                                       hidden samples, decimation, the toolkit version
 =====================================  =====================================================
 
 Timelines: ``time`` (a duration, seconds since the earliest body's first sample, from the
-trajectories' ``start_ns`` when the results carry them) and ``distance_mm`` (a sequence:
-the track chainage ``s_track_m`` in millimetres where the results have it, filled across
-gaps by interpolation, otherwise the body's arc length ``s_m``).
+trajectories' ``start_ns`` when the results carry them) and ``distance_m`` (a sequence in
+whole metres: the track chainage ``s_track_m`` where the results have it, filled across
+gaps by interpolation, otherwise the arc length ``s_m``). Series are indexed by their own
+body's distance; the 3D entities by the first body's distance at the same instant, so that
+on ``distance_m`` the bodies keep their places in the scene.
+
+Blueprint (:func:`results_blueprint`): a camera following the first body at a few metres
+(``EyeControls3D`` tracking its position), the whole track from above and the notes on the
+left; on the right a tab comparing the bodies (:data:`COMPARE_PLOTS`, one colour per body),
+a wheel contact tab when the per-wheel channels exist, and one tab per body. The time panel
+opens on ``distance_m``. Each plot opens on a robust range
+(:func:`frenet.display.robust_range`: the 1st–99th percentile plus 10 %, the widest over
+its series); radii and balance speeds are drawn at most at
+:attr:`RerunOptions.radius_ceiling_m` and :attr:`RerunOptions.balance_speed_ceiling_mps`.
+Motion-plane quantities are not shown (gaps) at samples the ``flags`` column does not let
+through (:mod:`frenet.display`), tangent quantities at stationary ones. Lateral offsets whose
+median exceeds 100 mm (side frames) are drawn about their rounded median, said in the legend.
 
 Rerun keeps 3D positions and vectors as float32 (about 0.02 mm at 300 m from the origin)
 and scalars as float64.
@@ -57,10 +77,10 @@ from frenet.rerun_bridge._bulk import (
     stream_results,
 )
 from frenet.rerun_bridge._layout import (
-    DISTANCE_TIMELINE as DISTANCE_TIMELINE,
-)
-from frenet.rerun_bridge._layout import (
+    COMPARE_PLOTS,
     SERIES_PLOTS,
+    Cameras,
+    ComparePlot,
     RerunOptions,
     SeriesPlot,
     SeriesSpec,
@@ -69,13 +89,19 @@ from frenet.rerun_bridge._layout import (
     stride_for,
 )
 from frenet.rerun_bridge._layout import (
+    DISTANCE_TIMELINE as DISTANCE_TIMELINE,
+)
+from frenet.rerun_bridge._layout import (
     TIME_TIMELINE as TIME_TIMELINE,
 )
 from frenet.rerun_bridge._live import LiveLogger, Throttle
 
 __all__ = [
+    "COMPARE_PLOTS",
     "SERIES_PLOTS",
     "BodyDecimation",
+    "Cameras",
+    "ComparePlot",
     "LiveLogger",
     "RerunOptions",
     "RerunSummary",

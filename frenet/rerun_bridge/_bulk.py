@@ -12,21 +12,38 @@ import numpy as np
 import pandas as pd
 from numpy.typing import NDArray
 
+from frenet import __version__
+from frenet.display import (
+    PLANE_FLAGS,
+    TANGENT_FLAGS,
+    flags_of,
+    outward_centrifugal,
+    robust_range,
+    untrusted,
+)
 from frenet.errors import DataError, UsageError
 from frenet.rerun_bridge._layout import (
     CENTRIFUGAL_COLOUR,
     DISTANCE_TIMELINE,
+    FLAGGED_COLOUR,
+    FLAGGED_LABEL,
+    FLAGGED_PLOT,
+    FLAGGED_SERIES,
     FRAME_COLOURS,
     GRAVITY_COLOUR,
+    NOMINAL_OFFSET_MM,
     RAIL_COLOUR,
+    RESULTANT_COLOUR,
     SECTION_COLOURS,
     SERIES_PLOTS,
     TIME_TIMELINE,
+    Cameras,
     FloatArray,
     IntArray,
+    Range,
     RerunOptions,
     _body_colour,
-    _column,
+    _body_colour_name,
     _entity_part,
     envelope_indices,
     results_blueprint,
@@ -38,6 +55,14 @@ if TYPE_CHECKING:
     from frenet.track.base import TrackModel
 
 APPLICATION_ID = "frenet"
+#: Follow camera: eye offset from the first body in m, back along its heading, to its left
+#: and up.
+FOLLOW_BACK_M, FOLLOW_LEFT_M, FOLLOW_UP_M = 6.0, 3.5, 3.0
+#: Heights in m above the body of the outward centrifugal, gravity and sum arrows: clear of
+#: the frame's n_s, along which all three lie.
+FORCE_HEIGHTS_M = (0.5, 0.5, 0.8)
+#: Width over height the overview is laid out for, and its vertical field of view.
+OVERVIEW_ASPECT, OVERVIEW_FOV_RAD = 3.0, math.radians(55.0)
 
 
 @dataclass(frozen=True)
@@ -51,6 +76,8 @@ class BodyDecimation:
         strip_stride: The trajectory strip takes every ``strip_stride``-th sample.
         series_rows: Rows logged per series entity path (equal to ``samples`` when the
             series is complete; fewer when it was reduced to its envelope).
+        hidden_samples: Samples whose motion-plane quantities (φ, the motion-plane gravity
+            component, V_b, n_s, b) are not shown (:data:`frenet.display.PLANE_FLAGS`).
     """
 
     samples: int
@@ -58,6 +85,7 @@ class BodyDecimation:
     position_stride: int
     strip_stride: int
     series_rows: Mapping[str, int] = field(default_factory=dict)
+    hidden_samples: int = 0
 
     @property
     def series_enveloped(self) -> bool:
@@ -73,11 +101,15 @@ class RerunSummary:
         entity_paths: Every entity path logged, in order.
         decimation: Per body, what was decimated.
         options: The options used.
+        ranges: Per series entity path, the y range its views open on.
+        cameras: Where the 3D views open, or None without positions.
     """
 
     entity_paths: tuple[str, ...]
     decimation: Mapping[str, BodyDecimation]
     options: RerunOptions
+    ranges: Mapping[str, Range] = field(default_factory=dict)
+    cameras: Cameras | None = None
 
 
 # --- helpers -----------------------------------------------------------------------------
@@ -88,20 +120,28 @@ def _section_kind(label: str) -> str:
     return kind if kind in SECTION_COLOURS else "other"
 
 
-def _vectors(frame: pd.DataFrame, prefix: str, unit: str = "") -> FloatArray | None:
-    """The columns ``{prefix}_x{unit}``, ``_y``, ``_z`` as (N, 3), or None if absent."""
+def _vectors(
+    frame: pd.DataFrame, prefix: str, unit: str = "", rows: IntArray | slice | None = None
+) -> FloatArray | None:
+    """The columns ``{prefix}_x{unit}``, ``_y``, ``_z`` on ``rows`` (default all).
+
+    Returns:
+        The vectors, (R, 3), or None if a column is absent.
+    """
     names = [f"{prefix}_{axis}{unit}" for axis in "xyz"]
     if not all(name in frame.columns for name in names):
         return None
-    return np.column_stack([np.asarray(frame[name], dtype=np.float64) for name in names])
+    index = slice(None) if rows is None else rows
+    return np.column_stack([np.asarray(frame[name], dtype=np.float64)[index] for name in names])
 
 
-def _positions(frame: pd.DataFrame, body: str) -> FloatArray:
-    if not all(name in frame.columns for name in ("x_m", "y_m", "z_m")):
+def _positions(frame: pd.DataFrame, body: str, rows: IntArray | slice | None = None) -> FloatArray:
+    """The positions x_m, y_m, z_m on ``rows`` (default all), (R, 3)."""
+    names = ("x_m", "y_m", "z_m")
+    if not all(name in frame.columns for name in names):
         raise DataError(f"results of body {body!r} lack the position columns x_m, y_m, z_m")
-    return np.column_stack(
-        [np.asarray(frame[name], dtype=np.float64) for name in ("x_m", "y_m", "z_m")]
-    )
+    index = slice(None) if rows is None else rows
+    return np.column_stack([np.asarray(frame[name], dtype=np.float64)[index] for name in names])
 
 
 def _start_offsets_s(results: Results) -> dict[str, float]:
@@ -118,8 +158,12 @@ def _start_offsets_s(results: Results) -> dict[str, float]:
     return {name: (start - first) * 1e-9 for name, start in starts.items()}
 
 
-def _distance_mm(frame: pd.DataFrame) -> NDArray[np.int64]:
-    """The distance timeline of a body in mm (see :mod:`frenet.rerun_bridge`)."""
+def _distance_m(frame: pd.DataFrame) -> FloatArray:
+    """A body's distance in m, (N,).
+
+    ``s_track_m`` where it has numbers (gaps interpolated), else the arc length ``s_m``,
+    else zeros.
+    """
     for name in ("s_track_m", "s_m"):
         if name not in frame.columns:
             continue
@@ -130,41 +174,119 @@ def _distance_mm(frame: pd.DataFrame) -> NDArray[np.int64]:
         if not finite.all():
             rows = np.arange(len(values))
             values = np.interp(rows, rows[finite], values[finite])
-        return np.round(values * 1e3).astype(np.int64)
-    return np.zeros(len(frame), dtype=np.int64)
+        return values
+    return np.zeros(len(frame))
 
 
 @dataclass(frozen=True, eq=False)
 class _Timelines:
-    """Both timelines of one body: time in ns and distance in mm, (N,) each."""
+    """The timelines of one body, (N,) each.
+
+    Attributes:
+        time_ns: Time in ns since the earliest body's first sample.
+        distance_m: The body's own distance (chainage) in whole metres: the series' index.
+        scene_distance_m: The first body's distance at the same instant, in whole metres:
+            the 3D entities' index, so that the bodies keep their places in the scene.
+    """
 
     time_ns: NDArray[np.int64]
-    distance_mm: NDArray[np.int64]
+    distance_m: NDArray[np.int64]
+    scene_distance_m: NDArray[np.int64]
 
-    def columns(self, rows: IntArray | slice | None = None) -> list[Any]:
+    def columns(self, rows: IntArray | slice | None = None, *, scene: bool = False) -> list[Any]:
         import rerun as rr
 
         index = slice(None) if rows is None else rows
+        distance = self.scene_distance_m if scene else self.distance_m
         return [
             rr.TimeColumn(TIME_TIMELINE, duration=self.time_ns[index].astype("timedelta64[ns]")),
-            rr.TimeColumn(DISTANCE_TIMELINE, sequence=self.distance_mm[index]),
+            rr.TimeColumn(DISTANCE_TIMELINE, sequence=distance[index]),
         ]
 
 
-def _timelines(frame: pd.DataFrame, offset_s: float) -> _Timelines:
+def _timelines(
+    frame: pd.DataFrame, offset_s: float, leader: tuple[FloatArray, FloatArray] | None
+) -> _Timelines:
+    """Timelines of a body; ``leader`` is the first body's (time in s, distance in m)."""
     seconds = np.asarray(frame["time_s"], dtype=np.float64) + offset_s
-    return _Timelines(np.round(seconds * 1e9).astype(np.int64), _distance_mm(frame))
+    distance = _distance_m(frame)
+    scene = distance
+    if leader is not None and len(leader[0]) > 1 and bool(np.all(np.diff(leader[0]) > 0)):
+        scene = np.interp(seconds, leader[0], leader[1])
+    return _Timelines(
+        np.round(seconds * 1e9).astype(np.int64),
+        np.round(distance).astype(np.int64),
+        np.round(scene).astype(np.int64),
+    )
 
 
 def _nan_to_zero(vectors: FloatArray) -> FloatArray:
     return np.where(np.isfinite(vectors), vectors, 0.0)
 
 
+def _heading(frame: pd.DataFrame, body: str, rows: IntArray) -> FloatArray:
+    """Unit horizontal direction of travel at the first of ``rows``, (3,); +x if none.
+
+    From the tangent there, else from the positions at the first and the last of ``rows``.
+    """
+    tangent = _vectors(frame, "tangent", rows=rows[:1])
+    candidates = [] if tangent is None else [tangent[0]]
+    ends = _positions(frame, body, rows[[0, -1]])
+    candidates.append(ends[1] - ends[0])
+    for vector in candidates:
+        horizontal = np.array([vector[0], vector[1], 0.0])
+        length = float(np.linalg.norm(horizontal))
+        if math.isfinite(length) and length > 1e-9:
+            return horizontal / length
+    return np.array([1.0, 0.0, 0.0])
+
+
+def _cameras(body: str, frame: pd.DataFrame, lows: FloatArray, highs: FloatArray) -> Cameras | None:
+    """Follow the first finite position of ``body``; look down on the box lows–highs."""
+    finite = np.flatnonzero(
+        np.logical_and.reduce(
+            [
+                np.isfinite(np.asarray(frame[name], dtype=np.float64))
+                for name in ("x_m", "y_m", "z_m")
+            ]
+        )
+    )
+    if finite.size == 0 or not (np.isfinite(lows).all() and np.isfinite(highs).all()):
+        return None
+    start = _positions(frame, body, finite[:1])[0]
+    heading = _heading(frame, body, finite[:51])
+    left = np.array([-heading[1], heading[0], 0.0])
+    eye = start - FOLLOW_BACK_M * heading + FOLLOW_LEFT_M * left + np.array([0.0, 0.0, FOLLOW_UP_M])
+    centre = 0.5 * (lows + highs)
+    extent = highs - lows
+    wide = extent[0] >= extent[1]
+    across, along = (extent[0], extent[1]) if wide else (extent[1], extent[0])
+    half_height = 1.15 * max(0.5 * across / OVERVIEW_ASPECT, 0.5 * along, 1.0)
+    height = half_height / math.tan(0.5 * OVERVIEW_FOV_RAD)
+    up = (0.0, 1.0, 0.0) if wide else (-1.0, 0.0, 0.0)
+
+    def point(values: FloatArray) -> tuple[float, float, float]:
+        return float(values[0]), float(values[1]), float(values[2])
+
+    return Cameras(
+        follow_entity=f"/world/bodies/{_entity_part(body)}/position",
+        follow_eye=point(eye),
+        follow_target=point(start),
+        overview_eye=point(centre + np.array([0.0, 0.0, height])),
+        overview_target=point(centre),
+        overview_up=up,
+    )
+
+
 # --- track -------------------------------------------------------------------------------
 
 
-def _log_track(recording: Any, track: TrackModel, options: RerunOptions) -> list[str]:
-    """Log the centreline per section and both rails as static line strips."""
+def _log_track(recording: Any, track: TrackModel, options: RerunOptions) -> FloatArray:
+    """Log the centreline per section and both rails as static line strips.
+
+    Returns:
+        The centreline vertices in m, (M, 3).
+    """
     import rerun as rr
 
     length = float(track.length)
@@ -181,7 +303,7 @@ def _log_track(recording: Any, track: TrackModel, options: RerunOptions) -> list
         labels.append(label)
     recording.log(
         "world/track/centreline",
-        rr.LineStrips3D(strips, colors=colours, labels=labels, radii=0.05),
+        rr.LineStrips3D(strips, colors=colours, labels=labels, radii=0.015),
         static=True,
     )
     state = track.evaluate(np.unique(np.concatenate(chainages)))
@@ -191,14 +313,52 @@ def _log_track(recording: Any, track: TrackModel, options: RerunOptions) -> list
     recording.log(
         "world/track/rails",
         rr.LineStrips3D(
-            rails, colors=[RAIL_COLOUR, RAIL_COLOUR], labels=["left rail", "right rail"], radii=0.03
+            rails,
+            colors=[RAIL_COLOUR, RAIL_COLOUR],
+            labels=["left rail", "right rail"],
+            show_labels=False,
+            radii=0.015,
         ),
         static=True,
     )
-    return ["/world/track/centreline", "/world/track/rails"]
+    return np.asarray(state.position, dtype=np.float64)
 
 
 # --- bulk logging ------------------------------------------------------------------------
+
+
+def _frame_arrows(frame: pd.DataFrame, rows: IntArray, flags: NDArray[np.int64]) -> Any:
+    """t, n_s and b on ``rows``, (R, 3, 3), zero where not trusted; None if absent."""
+    vectors = [_vectors(frame, name, rows=rows) for name in ("tangent", "normal", "binormal")]
+    if any(vector is None for vector in vectors):
+        return None
+    stacked = np.stack([vector for vector in vectors if vector is not None], axis=1)
+    stacked[untrusted(flags[rows], TANGENT_FLAGS), 0] = 0.0
+    stacked[untrusted(flags[rows], PLANE_FLAGS), 1:] = 0.0
+    return _nan_to_zero(stacked)
+
+
+def _force_arrows(frame: pd.DataFrame, rows: IntArray, flags: NDArray[np.int64]) -> Any:
+    """Outward centrifugal, motion-plane gravity along n_s and their sum on ``rows``.
+
+    Returns:
+        The forces in N, (R, 3, 3), zero where the motion plane is not trusted; None
+        without forces.
+    """
+    names = ("centrifugal_force_N", "curvature_signed_1pm", "gravity_motion_plane_N")
+    if not all(name in frame.columns for name in names):
+        return None
+    magnitude, curvature, gravity = (
+        np.asarray(frame[name], dtype=np.float64)[rows] for name in names
+    )
+    normal = _vectors(frame, "normal", rows=rows)
+    if normal is None or not np.isfinite(magnitude).any():
+        return None
+    outward = outward_centrifugal(magnitude, curvature, normal)
+    along = _nan_to_zero(gravity[:, None] * normal)
+    forces = np.stack([outward, along, outward + along], axis=1)
+    forces[untrusted(flags[rows], PLANE_FLAGS)] = 0.0
+    return forces
 
 
 def _log_scene(
@@ -208,23 +368,27 @@ def _log_scene(
     frame: pd.DataFrame,
     timelines: _Timelines,
     options: RerunOptions,
-) -> tuple[list[str], dict[str, int]]:
-    """Log a body's trajectory, position, Frenet frame and force arrows."""
+) -> tuple[list[str], dict[str, int], FloatArray]:
+    """Log a body's trajectory, position, Frenet frame and force arrows.
+
+    Returns:
+        The entity paths, the strides by kind and the trajectory strip's vertices (M, 3).
+    """
     import rerun as rr
 
     root = f"world/bodies/{_entity_part(body)}"
     count = len(frame)
-    position = _positions(frame, body)
+    flags = flags_of(frame)
     colour = _body_colour(index)
     paths: list[str] = []
     strides: dict[str, int] = {}
 
     strides["strip"] = stride_for(count, options.max_strip_points)
-    strip = position[:: strides["strip"]]
+    strip = _positions(frame, body, slice(None, None, strides["strip"]))
     strip = strip[np.isfinite(strip).all(axis=1)]
     recording.log(
         f"{root}/trajectory",
-        rr.LineStrips3D([strip], colors=[colour], labels=[body], radii=0.02),
+        rr.LineStrips3D([strip], colors=[colour], labels=[body], show_labels=False, radii=0.02),
         static=True,
     )
     paths.append(f"/{root}/trajectory")
@@ -232,69 +396,63 @@ def _log_scene(
     strides["position"] = stride_for(count, options.max_position_rows)
     rows = np.arange(0, count, strides["position"])
     recording.log(
-        f"{root}/position", rr.Points3D.from_fields(colors=[colour], radii=0.15), static=True
+        f"{root}/position",
+        rr.Points3D.from_fields(colors=[colour], radii=0.15, labels=[body], show_labels=False),
+        static=True,
     )
     recording.send_columns(
         f"{root}/position",
-        indexes=timelines.columns(rows),
-        columns=rr.Points3D.columns(positions=position[rows]),
+        indexes=timelines.columns(rows, scene=True),
+        columns=rr.Points3D.columns(positions=_positions(frame, body, rows)),
     )
     paths.append(f"/{root}/position")
 
     strides["arrow"] = stride_for(count, options.max_arrow_samples)
     rows = np.arange(0, count, strides["arrow"])
-    origins = position[rows]
-    frame_vectors = [_vectors(frame, name) for name in ("tangent", "normal", "binormal")]
-    if all(vectors is not None for vectors in frame_vectors):
-        stacked = np.stack(
-            [_nan_to_zero(vectors[rows]) for vectors in frame_vectors if vectors is not None],
-            axis=1,
-        )
+    origins = np.repeat(_positions(frame, body, rows), 3, axis=0)
+    lifted = origins + np.tile(np.outer(FORCE_HEIGHTS_M, [0.0, 0.0, 1.0]), (len(rows), 1))
+    for name, vectors, scale, colours, labels, starts in (
+        (
+            "frenet_frame",
+            _frame_arrows(frame, rows, flags),
+            options.frame_arrow_m,
+            list(FRAME_COLOURS),
+            ["t", "n_s", "b"],
+            origins,
+        ),
+        (
+            "forces",
+            _force_arrows(frame, rows, flags),
+            1e-3 * options.force_arrow_m_per_kilonewton,
+            [CENTRIFUGAL_COLOUR, GRAVITY_COLOUR, RESULTANT_COLOUR],
+            ["centrifugal (outward)", "gravity in the motion plane", "sum"],
+            lifted,
+        ),
+    ):
+        if vectors is None:
+            continue
         recording.log(
-            f"{root}/frenet_frame",
-            rr.Arrows3D.from_fields(colors=list(FRAME_COLOURS), labels=["t", "n_s", "b"]),
+            f"{root}/{name}",
+            rr.Arrows3D.from_fields(colors=colours, labels=labels, show_labels=False),
             static=True,
         )
         recording.send_columns(
-            f"{root}/frenet_frame",
-            indexes=timelines.columns(rows),
+            f"{root}/{name}",
+            indexes=timelines.columns(rows, scene=True),
             columns=rr.Arrows3D.columns(
-                vectors=(options.frame_arrow_m * stacked).reshape(-1, 3),
-                origins=np.repeat(origins, 3, axis=0),
+                vectors=(scale * vectors).reshape(-1, 3), origins=starts
             ).partition(np.full(len(rows), 3)),
         )
-        paths.append(f"/{root}/frenet_frame")
-    centrifugal = _vectors(frame, "centrifugal", "_N")
-    normal = frame_vectors[1]
-    gravity = _column("gravity_motion_plane_N")(frame)
-    if (
-        centrifugal is not None
-        and normal is not None
-        and gravity is not None
-        and np.isfinite(centrifugal).any()
-    ):
-        forces = np.stack(
-            [_nan_to_zero(centrifugal[rows]), _nan_to_zero(gravity[rows, None] * normal[rows])],
-            axis=1,
-        )
-        recording.log(
-            f"{root}/forces",
-            rr.Arrows3D.from_fields(
-                colors=[CENTRIFUGAL_COLOUR, GRAVITY_COLOUR],
-                labels=["centrifugal", "gravity (motion plane)"],
-            ),
-            static=True,
-        )
-        recording.send_columns(
-            f"{root}/forces",
-            indexes=timelines.columns(rows),
-            columns=rr.Arrows3D.columns(
-                vectors=(1e-3 * options.force_arrow_m_per_kilonewton * forces).reshape(-1, 3),
-                origins=np.repeat(origins, 2, axis=0),
-            ).partition(np.full(len(rows), 2)),
-        )
-        paths.append(f"/{root}/forces")
-    return paths, strides
+        paths.append(f"/{root}/{name}")
+    return paths, strides, strip
+
+
+def _nominal(values: FloatArray) -> float:
+    """The rounded median of an offset in mm if it exceeds :data:`NOMINAL_OFFSET_MM`, else 0."""
+    thinned = values[:: max(1, len(values) // 20_000)]
+    finite = thinned[np.isfinite(thinned)]
+    median = float(np.median(finite)) if finite.size else 0.0
+    return float(round(median)) if abs(median) > NOMINAL_OFFSET_MM else 0.0
 
 
 def _log_series(
@@ -303,44 +461,126 @@ def _log_series(
     frame: pd.DataFrame,
     timelines: _Timelines,
     options: RerunOptions,
-) -> dict[str, int]:
-    """Log the time series of a body; return rows per entity path."""
+) -> tuple[dict[str, int], dict[str, Range], int]:
+    """Log the time series of a body.
+
+    Returns:
+        Rows per series entity path, the y range per path, and the number of samples
+        whose motion-plane quantities are hidden.
+    """
     import rerun as rr
 
+    flags = flags_of(frame)
+    hides = {bits: untrusted(flags, bits) for bits in (PLANE_FLAGS, TANGENT_FLAGS)}
+    part = _entity_part(body)
     logged: dict[str, int] = {}
+    ranges: dict[str, Range] = {}
     for plot in SERIES_PLOTS:
+        ceiling = None if plot.ceiling is None else float(getattr(options, plot.ceiling))
         for spec in plot.series:
             values = spec.source(frame)
-            if values is None or not np.isfinite(values).any():
+            if values is None:
                 continue
-            path = f"series/{_entity_part(body)}/{plot.name}/{spec.name}"
+            if spec.mask:
+                values = np.where(hides[spec.mask], np.nan, values)
+            if ceiling is not None:
+                values = np.minimum(values, ceiling)
+            if not np.isfinite(values).any():
+                continue
+            label = spec.label
+            nominal = _nominal(values) if spec.nominal else 0.0
+            if nominal:
+                values = values - nominal
+                label += f" {'−' if nominal > 0 else '+'} {abs(nominal):g} mm"
+            path = f"series/{part}/{plot.name}/{spec.name}"
             rows = envelope_indices(values, options.max_series_rows)
-            recording.log(path, rr.SeriesLines(names=spec.label, colors=[spec.colour]), static=True)
+            recording.log(path, rr.SeriesLines(names=label, colors=[spec.colour]), static=True)
             recording.send_columns(
                 path,
                 indexes=timelines.columns(rows),
                 columns=rr.Scalars.columns(scalars=values[rows]),
             )
             logged[f"/{path}"] = len(rows)
-    return logged
+            extent = robust_range([values])
+            if extent is not None:
+                ranges[f"/{path}"] = extent
+    hidden = hides[PLANE_FLAGS]
+    phi = f"/series/{part}/{FLAGGED_PLOT}/phi"
+    if phi in logged and hidden.any():
+        path = f"series/{part}/{FLAGGED_PLOT}/{FLAGGED_SERIES}"
+        rows = np.flatnonzero(hidden)
+        if options.max_series_rows is not None:
+            rows = rows[:: stride_for(len(rows), options.max_series_rows)]
+        recording.log(
+            path,
+            rr.SeriesPoints(
+                names=FLAGGED_LABEL, colors=[FLAGGED_COLOUR], markers="cross", marker_sizes=3.0
+            ),
+            static=True,
+        )
+        recording.send_columns(
+            path,
+            indexes=timelines.columns(rows),
+            columns=rr.Scalars.columns(scalars=np.zeros(len(rows))),
+        )
+    return logged, ranges, int(np.count_nonzero(hidden))
 
 
-def _info_text(summary: RerunSummary, has_track: bool) -> str:
+def _info_text(summary: RerunSummary, bodies: list[str], has_track: bool) -> str:
+    """The notes document: what is shown, colours, scales, ranges, masking and decimation."""
     options = summary.options
+    colours = ", ".join(f"{body} {_body_colour_name(index)}" for index, body in enumerate(bodies))
+    distance = "track chainage s_track" if has_track else "arc length s"
     lines = [
-        "# frenet analysis",
+        f"# frenet analysis (frenet-toolkit {__version__})",
         "",
-        "Timelines: `time` (s since the earliest body's first sample) and `distance_mm` "
-        + ("(track chainage s_track in mm)." if has_track else "(arc length s in mm)."),
+        "## Views",
         "",
-        f"Frenet frame arrows t (red), n_s (green), b (blue): {options.frame_arrow_m:g} m long.",
-        "Force arrows (centrifugal orange, motion-plane gravity purple): "
-        f"{options.force_arrow_m_per_kilonewton:g} m per kN.",
+        (
+            f"- **Following {bodies[0]}**: the camera tracks the first body (drag to orbit,"
+            " scroll to zoom, double-click to reset). **Whole track from above** below it."
+            if summary.cameras is not None and bodies
+            else "- **3D scene** and the track from above."
+        ),
+        f"- **Timelines**: `{DISTANCE_TIMELINE}` ({distance}, whole metres; the plots' x "
+        f"axis) and `{TIME_TIMELINE}` (s since the earliest body's first sample); choose in "
+        "the time panel. On `distance_m` each plot uses its body's own distance, the 3D "
+        f"views the distance of {bodies[0] if bodies else 'the first body'} at the same "
+        "instant, so the bodies keep their places.",
+        "- **Tabs**: bodies compared (one colour per body), wheel contact (per wheel, with "
+        "the simulator's contact channels), then one tab per body.",
+        "",
+        "## Colours",
+        "",
+        "- Plots: blue from the motion trajectory (Frenet), red from the track geometry; "
+        "V_b track is √(g R_t tanφ_t).",
+        f"- Bodies: {colours}.",
+        "- Track: tangent grey, spiral orange, curve red; rails dark grey.",
+        f"- Frenet frame, {options.frame_arrow_m:g} m long: t red, n_s green (left), b blue (up).",
+        f"- Forces, {options.force_arrow_m_per_kilonewton:g} m per kN: **centrifugal "
+        "outward** orange (−m ṡ²κ_s n_s, away from the centre of the curve), **gravity in "
+        "the motion plane** violet (m g cosθ sinφ along n_s), their **sum** white. At "
+        "balance the orange and violet arrows are equal and opposite and the sum vanishes.",
+        "",
+        "## Ranges and hidden samples",
+        "",
+        "- Each plot opens on the 1st–99th percentile of its series plus 10 % (the widest "
+        "over its series): spikes run off the plot; zoom out (scroll, or double-click to "
+        "fit) to see them.",
+        f"- Radii R and R_t are drawn at most {options.radius_ceiling_m:g} m, balance "
+        f"speeds at most {options.balance_speed_ceiling_mps:g} m/s (infinite on straight "
+        "track).",
+        "- Gaps: φ, the motion-plane gravity, V_b, n_s and b are not shown at samples "
+        "flagged stationary, φ undefined or zero-curvature limit (or with an unknown flag "
+        "bit), and marked with grey crosses at 0 (flagged) in the bank angle plot; ψ, θ, κ, R and "
+        "m ṡ²/R are not shown at stationary samples.",
+        f"- Lateral offsets whose median exceeds {NOMINAL_OFFSET_MM:g} mm (side frames) are "
+        "drawn about their rounded median, named in the legend.",
         "",
         "## Decimation",
         "",
-        "| body | samples | arrows every | position every | trajectory every | series |",
-        "| --- | --- | --- | --- | --- | --- |",
+        "| body | samples | arrows every | position every | trajectory every | series | φ hidden |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
     ]
     for body, decimation in summary.decimation.items():
         series = (
@@ -350,7 +590,8 @@ def _info_text(summary: RerunSummary, has_track: bool) -> str:
         )
         lines.append(
             f"| {body} | {decimation.samples} | {decimation.arrow_stride} | "
-            f"{decimation.position_stride} | {decimation.strip_stride} | {series} |"
+            f"{decimation.position_stride} | {decimation.strip_stride} | {series} | "
+            f"{decimation.hidden_samples} |"
         )
     return "\n".join(lines) + "\n"
 
@@ -370,7 +611,7 @@ def log_results(
             forces without mass, flange forces) are skipped.
         recording: A ``rerun.RecordingStream`` (with its sink already set).
         track: The track to draw (centreline per section and rails), or None.
-        options: Scales and decimation caps.
+        options: Scales, ceilings and decimation caps.
         progress: Show a progress bar (None: only when stdout is a terminal).
 
     Returns:
@@ -387,47 +628,75 @@ def log_results(
     offsets = _start_offsets_s(results)
     recording.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     paths: list[str] = []
+    points = []
     if track is not None:
-        paths += _log_track(recording, track, options)
+        points.append(_log_track(recording, track, options))
+        paths += ["/world/track/centreline", "/world/track/rails"]
     decimation: dict[str, BodyDecimation] = {}
-    series_paths: list[str] = []
+    ranges: dict[str, Range] = {}
+    leader: tuple[FloatArray, FloatArray] | None = None
     with progress_bar("Rerun", total=len(results.frames), enabled=progress) as advance:
         for index, (body, frame) in enumerate(results.frames.items()):
             if "time_s" not in frame.columns:
                 raise DataError(f"results of body {body!r} lack the time_s column")
-            timelines = _timelines(frame, offsets[body])
-            scene_paths, strides = _log_scene(recording, body, index, frame, timelines, options)
-            rows = _log_series(recording, body, frame, timelines, options)
+            if leader is None:
+                seconds = np.asarray(frame["time_s"], dtype=np.float64) + offsets[body]
+                leader = (seconds, _distance_m(frame))
+            timelines = _timelines(frame, offsets[body], leader)
+            scene_paths, strides, strip = _log_scene(
+                recording, body, index, frame, timelines, options
+            )
+            rows, body_ranges, hidden = _log_series(recording, body, frame, timelines, options)
+            points.append(strip)
             paths += scene_paths + list(rows)
-            series_paths += list(rows)
+            ranges.update(body_ranges)
             decimation[body] = BodyDecimation(
                 samples=len(frame),
                 arrow_stride=strides["arrow"],
                 position_stride=strides["position"],
                 strip_stride=strides["strip"],
                 series_rows=rows,
+                hidden_samples=hidden,
             )
             advance(1)
-    summary = RerunSummary(tuple([*paths, "/info"]), decimation, options)
+    bodies = list(results.frames)
+    cameras = None
+    if bodies:
+        every = np.concatenate(points)
+        every = every[np.isfinite(every).all(axis=1)]
+        if len(every):
+            first = results.frames[bodies[0]]
+            cameras = _cameras(bodies[0], first, every.min(axis=0), every.max(axis=0))
+    summary = RerunSummary(tuple([*paths, "/info"]), decimation, options, ranges, cameras)
     recording.log(
         "info",
-        rr.TextDocument(_info_text(summary, track is not None), media_type=rr.MediaType.MARKDOWN),
+        rr.TextDocument(
+            _info_text(summary, bodies, track is not None),
+            media_type=rr.MediaType.MARKDOWN,
+        ),
         static=True,
     )
     recording.send_property(
         "frenet",
         rr.AnyValues(
-            bodies=list(decimation),
+            version=__version__,
+            bodies=bodies,
             samples=[d.samples for d in decimation.values()],
             arrow_stride=[d.arrow_stride for d in decimation.values()],
             position_stride=[d.position_stride for d in decimation.values()],
             strip_stride=[d.strip_stride for d in decimation.values()],
             series_enveloped=[d.series_enveloped for d in decimation.values()],
+            hidden_samples=[d.hidden_samples for d in decimation.values()],
             frame_arrow_m=options.frame_arrow_m,
             force_arrow_m_per_kilonewton=options.force_arrow_m_per_kilonewton,
+            radius_ceiling_m=options.radius_ceiling_m,
+            balance_speed_ceiling_mps=options.balance_speed_ceiling_mps,
         ),
     )
-    recording.send_blueprint(results_blueprint(series_paths, list(results.frames)))
+    series_paths = [path for d in decimation.values() for path in d.series_rows]
+    recording.send_blueprint(
+        results_blueprint(series_paths, bodies, ranges=ranges, cameras=cameras, options=options)
+    )
     return summary
 
 

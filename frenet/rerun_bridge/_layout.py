@@ -1,4 +1,4 @@
-"""Layout of a recording: options, timelines, colours, the time series views and decimation.
+"""Layout of a recording: options, timelines, colours, the time series views and the blueprint.
 
 Shared by :mod:`frenet.rerun_bridge._bulk` and :mod:`frenet.rerun_bridge._live`; the entity
 layout itself is described in :mod:`frenet.rerun_bridge`.
@@ -7,7 +7,7 @@ layout itself is described in :mod:`frenet.rerun_bridge`.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -15,41 +15,48 @@ import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike, NDArray
 
+from frenet.display import PLANE_FLAGS, TANGENT_FLAGS
 from frenet.errors import UsageError
 
 FloatArray = np.ndarray[Any, np.dtype[np.float64]]
 IntArray = NDArray[np.intp]
+Range = tuple[float, float]
+Rgb = tuple[int, int, int]
 
 TIME_TIMELINE = "time"
-DISTANCE_TIMELINE = "distance_mm"
+DISTANCE_TIMELINE = "distance_m"
 
 #: Colours (RGB) of track sections by kind; other kinds use ``"other"``.
-SECTION_COLOURS: dict[str, tuple[int, int, int]] = {
+SECTION_COLOURS: dict[str, Rgb] = {
     "tangent": (150, 150, 150),
     "spiral": (240, 150, 30),
     "curve": (220, 40, 40),
     "other": (60, 140, 220),
 }
 RAIL_COLOUR = (90, 90, 110)
-#: Body colours, cycled in body order.
-BODY_COLOURS: tuple[tuple[int, int, int], ...] = (
-    (31, 119, 180),
-    (44, 160, 44),
-    (148, 103, 189),
-    (140, 86, 75),
-    (227, 119, 194),
-    (23, 190, 207),
-    (188, 189, 34),
-    (127, 127, 127),
+#: Body colours with their names (for the notes), cycled in body order.
+BODY_COLOURS: tuple[tuple[str, Rgb], ...] = (
+    ("blue", (60, 140, 230)),
+    ("green", (60, 190, 80)),
+    ("violet", (170, 120, 230)),
+    ("brown", (190, 120, 90)),
+    ("pink", (235, 120, 200)),
+    ("cyan", (40, 200, 215)),
+    ("olive", (190, 190, 50)),
+    ("grey", (160, 160, 160)),
 )
-FRAME_COLOURS = ((230, 30, 30), (30, 180, 30), (40, 80, 230))
+FRAME_COLOURS = ((230, 40, 40), (40, 200, 40), (60, 110, 255))
 CENTRIFUGAL_COLOUR = (255, 140, 0)
-GRAVITY_COLOUR = (160, 60, 200)
+GRAVITY_COLOUR = (190, 90, 255)
+RESULTANT_COLOUR = (240, 240, 240)
+FLAGGED_COLOUR = (200, 200, 200)
+#: Lateral offsets whose median exceeds this (mm) are shown about their rounded median.
+NOMINAL_OFFSET_MM = 100.0
 
 
 @dataclass(frozen=True)
 class RerunOptions:
-    """Scales and decimation caps of a recording.
+    """Scales, ceilings and decimation caps of a recording.
 
     Attributes:
         frame_arrow_m: Length in m of the t, n_s and b arrows.
@@ -61,15 +68,20 @@ class RerunOptions:
             their per-bucket minimum and maximum. None logs every sample.
         track_step_m: Spacing in m of the centreline and rail vertices (at most 20 000
             vertices are drawn, so long tracks get a coarser spacing).
+        radius_ceiling_m: Radii of curvature above this (m) are drawn at it (straight
+            track has an infinite radius).
+        balance_speed_ceiling_mps: Balance speeds above this (m/s) are drawn at it.
     """
 
-    frame_arrow_m: float = 2.0
-    force_arrow_m_per_kilonewton: float = 1.0
+    frame_arrow_m: float = 1.0
+    force_arrow_m_per_kilonewton: float = 2.0
     max_arrow_samples: int = 2_000
     max_position_rows: int = 100_000
     max_strip_points: int = 100_000
     max_series_rows: int | None = 100_000
     track_step_m: float = 0.5
+    radius_ceiling_m: float = 5_000.0
+    balance_speed_ceiling_mps: float = 100.0
 
     def __post_init__(self) -> None:
         for name in ("max_arrow_samples", "max_position_rows", "max_strip_points"):
@@ -77,7 +89,13 @@ class RerunOptions:
                 raise UsageError(f"RerunOptions.{name} must be at least 1")
         if self.max_series_rows is not None and self.max_series_rows < 2:
             raise UsageError("RerunOptions.max_series_rows must be at least 2 (or None)")
-        for name in ("frame_arrow_m", "force_arrow_m_per_kilonewton", "track_step_m"):
+        for name in (
+            "frame_arrow_m",
+            "force_arrow_m_per_kilonewton",
+            "track_step_m",
+            "radius_ceiling_m",
+            "balance_speed_ceiling_mps",
+        ):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise UsageError(f"RerunOptions.{name} must be a positive number, got {value!r}")
@@ -151,107 +169,183 @@ def _unwrapped_degrees(name: str) -> Source:
 
 @dataclass(frozen=True)
 class SeriesSpec:
-    """One time series: entity name, legend label, colour and where its values come from.
+    """One time series: entity name, legend label, colour, source and what hides samples.
 
     Attributes:
         name: Last entity path part.
         label: Legend label.
         colour: RGB colour.
         source: Function of a results frame giving the values (N,), or None if absent.
+        mask: Flag bits that hide a sample (:mod:`frenet.display`; 0: none).
+        nominal: Shown about its rounded median when that exceeds
+            :data:`NOMINAL_OFFSET_MM` (bodies riding off the centreline by design).
     """
 
     name: str
     label: str
-    colour: tuple[int, int, int]
+    colour: Rgb
     source: Source
+    mask: int = 0
+    nominal: bool = False
 
 
 @dataclass(frozen=True)
 class SeriesPlot:
-    """One time series view: an entity path part, a title and its series.
+    """One time series view: an entity path part, a title, a unit and its series.
 
     Attributes:
         name: Entity path part under ``/series/{body}``, with the unit in it.
-        title: View title.
+        title: View title without the unit.
+        unit: Unit shown after the title.
         series: The series drawn together.
+        ceiling: Name of the :class:`RerunOptions` attribute whose value caps the series.
+        contact: A wheel–rail contact plot, shown in the contact tab across wheelsets.
     """
 
     name: str
     title: str
+    unit: str
     series: tuple[SeriesSpec, ...]
+    ceiling: str | None = None
+    contact: bool = False
+
+    def heading(self, options: RerunOptions) -> str:
+        """The view title: title, unit and the ceiling if any."""
+        if self.ceiling is None:
+            return f"{self.title} ({self.unit})"
+        return f"{self.title} ({self.unit}, ≤ {getattr(options, self.ceiling):g})"
 
 
 _DEG = math.degrees(1.0)
 _BLUE, _RED, _GREEN, _ORANGE, _GREY = (
-    (31, 119, 180),
-    (214, 39, 40),
-    (44, 160, 44),
-    (255, 127, 14),
-    (110, 110, 110),
+    (60, 140, 230),
+    (230, 70, 70),
+    (60, 190, 80),
+    (255, 150, 40),
+    (160, 160, 160),
 )
 
-#: The time series views of a body; series whose columns are absent or all NaN are skipped.
+
+def _sides(quantity: str, scale: float = 1.0) -> tuple[SeriesSpec, ...]:
+    return (
+        SeriesSpec(
+            "left", "left wheel", _BLUE, _column(f"{quantity}_left{_unit(quantity)}", scale)
+        ),
+        SeriesSpec(
+            "right", "right wheel", _RED, _column(f"{quantity}_right{_unit(quantity)}", scale)
+        ),
+    )
+
+
+def _unit(quantity: str) -> str:
+    return "" if quantity == "derailment_quotient" else "_N"
+
+
+#: The time series views of a body, in grid order; series whose columns are absent or all
+#: NaN are skipped. The contact plots read the simulator's per-wheel channels.
 SERIES_PLOTS: tuple[SeriesPlot, ...] = (
     SeriesPlot(
-        "curvature_1pm",
-        "Curvature (1/m)",
+        "offset_lateral_mm",
+        "Lateral offset y_t",
+        "mm",
+        (SeriesSpec("lateral", "y_t", _BLUE, _column("lateral_offset_m", 1e3), nominal=True),),
+    ),
+    SeriesPlot(
+        "offset_vertical_mm",
+        "Vertical offset z_t",
+        "mm",
+        (SeriesSpec("vertical", "z_t", _GREEN, _column("vertical_offset_m", 1e3)),),
+    ),
+    SeriesPlot(
+        "angle_of_attack_deg",
+        "Angle of attack",
+        "deg",
         (
-            SeriesSpec("frenet", "κ_s (motion, signed)", _BLUE, _column("curvature_signed_1pm")),
-            SeriesSpec("track", "κ_t (track)", _RED, _column("track_curvature_1pm")),
+            SeriesSpec(
+                "angle_of_attack", "angle of attack", _BLUE, _column("angle_of_attack_rad", _DEG)
+            ),
+            SeriesSpec(
+                "velocity_angle", "velocity angle", _ORANGE, _column("velocity_angle_rad", _DEG)
+            ),
         ),
     ),
     SeriesPlot(
-        "radius_m",
-        "Radius of curvature (m)",
+        "bank_deg",
+        "Bank angle",
+        "deg",
         (
-            SeriesSpec("frenet", "R (motion)", _BLUE, _finite_radius("radius_m")),
-            SeriesSpec("track", "R_t (track)", _RED, _finite_radius("track_curvature_1pm")),
-        ),
-    ),
-    SeriesPlot(
-        "angles_deg",
-        "Frenet angles and track bank (deg)",
-        (
-            SeriesSpec("psi", "ψ (unwrapped)", _GREY, _unwrapped_degrees("psi_rad")),
-            SeriesSpec("theta", "θ", _GREEN, _column("theta_rad", _DEG)),
-            SeriesSpec("phi", "φ (Frenet bank)", _BLUE, _column("phi_rad", _DEG)),
-            SeriesSpec("track_bank", "φ_t (track bank)", _RED, _column("track_bank_rad", _DEG)),
+            SeriesSpec("phi", "φ", _BLUE, _column("phi_rad", _DEG), PLANE_FLAGS),
+            SeriesSpec("track_bank", "φ_t", _RED, _column("track_bank_rad", _DEG)),
         ),
     ),
     SeriesPlot(
         "centrifugal_N",
-        "Centrifugal force (N)",
+        "Centrifugal force",
+        "N",
         (
-            SeriesSpec("frenet", "m ṡ²/R (motion)", _BLUE, _column("centrifugal_force_N")),
-            SeriesSpec("track", "m V²/R_t (track)", _RED, _magnitude("track_centrifugal_force_N")),
+            SeriesSpec(
+                "frenet",
+                "m ṡ²/R",
+                _BLUE,
+                _column("centrifugal_force_N"),
+                TANGENT_FLAGS,
+            ),
+            SeriesSpec("track", "m V²/R_t", _RED, _magnitude("track_centrifugal_force_N")),
         ),
     ),
     SeriesPlot(
         "gravity_N",
-        "Gravity component (N)",
+        "Gravity in the plane",
+        "N",
         (
             SeriesSpec(
                 "motion_plane",
-                "m g cosθ sinφ (motion plane)",
+                "m g cosθ sinφ",
                 _BLUE,
                 _column("gravity_motion_plane_N"),
+                PLANE_FLAGS,
             ),
-            SeriesSpec("track_plane", "m g sinφ_t (track plane)", _RED, _column("track_gravity_N")),
+            SeriesSpec("track_plane", "m g sinφ_t", _RED, _column("track_gravity_N")),
         ),
     ),
     SeriesPlot(
-        "balance_speed_mps",
-        "Balance speeds (m/s)",
+        "curvature_1pm",
+        "Curvature",
+        "1/m",
         (
             SeriesSpec(
                 "frenet",
-                "V_b (Frenet)",
+                "κ_s",
+                _BLUE,
+                _column("curvature_signed_1pm"),
+                TANGENT_FLAGS,
+            ),
+            SeriesSpec("track", "κ_t", _RED, _column("track_curvature_1pm")),
+        ),
+    ),
+    SeriesPlot(
+        "radius_m",
+        "Radius",
+        "m",
+        (
+            SeriesSpec("frenet", "R", _BLUE, _finite_radius("radius_m"), TANGENT_FLAGS),
+            SeriesSpec("track", "R_t", _RED, _finite_radius("track_curvature_1pm")),
+        ),
+        ceiling="radius_ceiling_m",
+    ),
+    SeriesPlot(
+        "balance_speed_mps",
+        "Balance speed",
+        "m/s",
+        (
+            SeriesSpec(
+                "frenet",
+                "V_b",
                 _BLUE,
                 _first(_column("balance_speed_frenet_mps"), _column("balance_speed_path_mps")),
+                PLANE_FLAGS,
             ),
-            SeriesSpec(
-                "track", "√(g R_t tanφ_t) (track)", _RED, _column("track_balance_speed_mps")
-            ),
+            SeriesSpec("track", "V_b track", _RED, _column("track_balance_speed_mps")),
             SeriesSpec(
                 "speed",
                 "speed",
@@ -259,33 +353,54 @@ SERIES_PLOTS: tuple[SeriesPlot, ...] = (
                 _first(_column("forward_speed_mps"), _column("speed_mps")),
             ),
         ),
+        ceiling="balance_speed_ceiling_mps",
     ),
     SeriesPlot(
+        "heading_deg",
+        "Heading ψ, pitch θ",
+        "deg",
+        (
+            SeriesSpec("psi", "ψ", _GREY, _unwrapped_degrees("psi_rad"), TANGENT_FLAGS),
+            SeriesSpec("theta", "θ", _GREEN, _column("theta_rad", _DEG), TANGENT_FLAGS),
+        ),
+    ),
+    SeriesPlot("flange_force_N", "Flange force Y_f", "N", _sides("flange_force"), contact=True),
+    SeriesPlot(
+        "wheel_load_N", "Wheel load Q (tread normal)", "N", _sides("normal_force"), contact=True
+    ),
+    SeriesPlot("y_over_q", "Y/Q", "1", _sides("derailment_quotient"), contact=True),
+)
+
+#: The plot and series that carry the flagged-sample markers (points at 0 deg).
+FLAGGED_PLOT, FLAGGED_SERIES = "bank_deg", "flagged"
+FLAGGED_LABEL = "flagged"
+
+
+@dataclass(frozen=True)
+class ComparePlot:
+    """One series compared across bodies in the comparison tab.
+
+    Attributes:
+        plot: :attr:`SeriesPlot.name` of the series.
+        series: :attr:`SeriesSpec.name` of the series, in order of preference (per body
+            the first one logged is drawn).
+        title: View title, with the unit.
+    """
+
+    plot: str
+    series: tuple[str, ...]
+    title: str
+
+
+COMPARE_PLOTS: tuple[ComparePlot, ...] = (
+    ComparePlot("offset_lateral_mm", ("lateral",), "Lateral offset y_t (mm)"),
+    ComparePlot(
         "angle_of_attack_deg",
-        "Angle of attack (deg)",
-        (
-            SeriesSpec(
-                "angle_of_attack", "angle of attack", _BLUE, _column("angle_of_attack_rad", _DEG)
-            ),
-            SeriesSpec("yaw_relative", "yaw to track", _ORANGE, _column("yaw_relative_rad", _DEG)),
-        ),
+        ("angle_of_attack", "velocity_angle"),
+        "Angle of attack or velocity angle (deg)",
     ),
-    SeriesPlot(
-        "offset_mm",
-        "Offset from the centreline (mm)",
-        (
-            SeriesSpec("lateral", "lateral y_t", _BLUE, _column("lateral_offset_m", 1e3)),
-            SeriesSpec("vertical", "vertical z_t", _GREEN, _column("vertical_offset_m", 1e3)),
-        ),
-    ),
-    SeriesPlot(
-        "flange_force_N",
-        "Flange contact force (N)",
-        (
-            SeriesSpec("left", "left wheel", _BLUE, _column("flange_force_left_N")),
-            SeriesSpec("right", "right wheel", _RED, _column("flange_force_right_N")),
-        ),
-    ),
+    ComparePlot("bank_deg", ("phi",), "Frenet bank φ (deg)"),
+    ComparePlot("centrifugal_N", ("frenet",), "Centrifugal m ṡ²/R (N)"),
 )
 
 
@@ -351,35 +466,238 @@ def _entity_part(name: str) -> str:
     return str(rr.escape_entity_path_part(name))
 
 
-def _body_colour(index: int) -> tuple[int, int, int]:
-    return BODY_COLOURS[index % len(BODY_COLOURS)]
+def _body_colour(index: int) -> Rgb:
+    return BODY_COLOURS[index % len(BODY_COLOURS)][1]
 
 
-def results_blueprint(series_paths: Sequence[str], bodies: Sequence[str]) -> Any:
-    """Return the blueprint: the 3D scene beside the time series, one tab per body.
+def _body_colour_name(index: int) -> str:
+    return BODY_COLOURS[index % len(BODY_COLOURS)][0]
+
+
+def _lighter(colour: Rgb) -> Rgb:
+    """The colour halfway to white (the right wheel beside the left one)."""
+    red, green, blue = (round(0.5 * (value + 255)) for value in colour)
+    return red, green, blue
+
+
+@dataclass(frozen=True)
+class Cameras:
+    """Where the two 3D views open, in m in the world frame.
+
+    Attributes:
+        follow_entity: Entity path the follow camera tracks (the first body's position).
+        follow_eye: Eye position at the first sample, (3,).
+        follow_target: Point looked at (the first body's first position), (3,).
+        overview_eye: Eye of the top-down overview, (3,).
+        overview_target: Centre of the scene, (3,).
+        overview_up: Screen-up direction of the overview, (3,).
+    """
+
+    follow_entity: str
+    follow_eye: tuple[float, float, float]
+    follow_target: tuple[float, float, float]
+    overview_eye: tuple[float, float, float]
+    overview_target: tuple[float, float, float]
+    overview_up: tuple[float, float, float]
+
+
+def _axis(value: Range | None) -> Any:
+    import rerun.blueprint as rrb
+
+    return None if value is None else rrb.ScalarAxis(range=value, zoom_lock=False)
+
+
+def _widest(ranges: Sequence[Range | None]) -> Range | None:
+    present = [value for value in ranges if value is not None]
+    if not present:
+        return None
+    return min(low for low, _ in present), max(high for _, high in present)
+
+
+def _scene_views(bodies: Sequence[str], cameras: Cameras | None) -> tuple[Any, Any]:
+    """The follow camera on the first body and the top-down overview of the whole scene."""
+    import rerun as rr
+    import rerun.blueprint as rrb
+
+    if cameras is None:
+        return (
+            rrb.Spatial3DView(origin="/world", name="3D scene"),
+            rrb.Spatial3DView(origin="/world", name="From above"),
+        )
+    follow = rrb.Spatial3DView(
+        origin="/world",
+        name=f"Following {bodies[0]}" if bodies else "3D scene",
+        eye_controls=rrb.EyeControls3D(
+            position=cameras.follow_eye,
+            look_target=cameras.follow_target,
+            eye_up=(0.0, 0.0, 1.0),
+            tracking_entity=cameras.follow_entity,
+        ),
+    )
+    # From above the bodies are dots of a fixed screen size; arrows would be specks.
+    overrides: dict[Any, Any] = {
+        f"/world/bodies/{_entity_part(body)}/position": rr.Points3D.from_fields(radii=-5.0)
+        for body in bodies
+    }
+    overrides["/world/track/centreline"] = rr.LineStrips3D.from_fields(radii=-1.5)
+    overview = rrb.Spatial3DView(
+        origin="/world",
+        contents=[
+            "+ $origin/**",
+            "- /world/bodies/*/frenet_frame",
+            "- /world/bodies/*/forces",
+            "- /world/track/rails",
+        ],
+        name="Whole track from above",
+        eye_controls=rrb.EyeControls3D(
+            position=cameras.overview_eye,
+            look_target=cameras.overview_target,
+            eye_up=cameras.overview_up,
+        ),
+        overrides=overrides,
+    )
+    return follow, overview
+
+
+def _compare_tabs(
+    series_paths: Sequence[str],
+    bodies: Sequence[str],
+    ranges: Mapping[str, Range],
+    options: RerunOptions,
+) -> list[Any]:
+    """The comparison tab across bodies and the wheel contact tab, where they have data."""
+    import rerun as rr
+    import rerun.blueprint as rrb
+
+    logged = set(series_paths)
+    parts = {body: _entity_part(body) for body in bodies}
+    tabs: list[Any] = []
+    views = []
+    for compare in COMPARE_PLOTS:
+        paths = {}
+        for body in bodies:
+            candidates = [f"/series/{parts[body]}/{compare.plot}/{name}" for name in compare.series]
+            present = [path for path in candidates if path in logged]
+            if present:
+                paths[body] = present[0]
+        if len(paths) < 2:
+            continue
+        overrides: dict[Any, Any] = {
+            path: rr.SeriesLines.from_fields(names=body, colors=[_body_colour(bodies.index(body))])
+            for body, path in paths.items()
+        }
+        views.append(
+            rrb.TimeSeriesView(
+                origin="/series",
+                contents=list(paths.values()),
+                name=compare.title,
+                axis_y=_axis(_widest([ranges.get(path) for path in paths.values()])),
+                overrides=overrides,
+            )
+        )
+    if views:
+        tabs.append(rrb.Grid(*views, grid_columns=2, name="Bodies compared"))
+    views = []
+    for plot in (plot for plot in SERIES_PLOTS if plot.contact):
+        wheels: dict[str, tuple[str, Rgb]] = {}
+        for index, body in enumerate(bodies):
+            for spec in plot.series:
+                path = f"/series/{parts[body]}/{plot.name}/{spec.name}"
+                if path in logged:
+                    colour = _body_colour(index)
+                    wheels[path] = (
+                        f"{body} {spec.name}",
+                        colour if spec.name == "left" else _lighter(colour),
+                    )
+        if not wheels:
+            continue
+        overrides = {
+            path: rr.SeriesLines.from_fields(names=name, colors=[colour])
+            for path, (name, colour) in wheels.items()
+        }
+        views.append(
+            rrb.TimeSeriesView(
+                origin="/series",
+                contents=list(wheels),
+                name=plot.heading(options),
+                axis_y=_axis(_widest([ranges.get(path) for path in wheels])),
+                overrides=overrides,
+            )
+        )
+    if views:
+        tabs.append(rrb.Vertical(*views, name="Wheel contact"))
+    return tabs
+
+
+def results_blueprint(
+    series_paths: Sequence[str],
+    bodies: Sequence[str],
+    *,
+    ranges: Mapping[str, Range] | None = None,
+    cameras: Cameras | None = None,
+    options: RerunOptions | None = None,
+    active_tab: str | None = None,
+) -> Any:
+    """Return the blueprint: two 3D views and the notes beside the tabs of time series.
+
+    Left: the camera following the first body, under it the whole track from above, then
+    the notes (``/info``). Right: a comparison tab across bodies and a wheel contact tab
+    (where there are several bodies, and contact channels), then one tab per body. The
+    time panel opens on the distance timeline; panels other than the time panel are
+    collapsed.
 
     Args:
         series_paths: Logged series entity paths, ``/series/{body}/{plot}/{series}``.
         bodies: Body names, in tab order.
+        ranges: Per series entity path, the y range its views open on (the widest over
+            the series of a view); series without one get the viewer's automatic range.
+        cameras: Where the 3D views open (None: the viewer's default cameras).
+        options: The options the series were logged with (for the ceilings in titles).
+        active_tab: Name of the tab to open on (a body name, ``"Bodies compared"`` or
+            ``"Wheel contact"``); None opens on the first.
 
     Returns:
         A ``rerun.blueprint.Blueprint``.
+
+    Raises:
+        UsageError: If ``active_tab`` names no tab.
     """
     import rerun.blueprint as rrb
 
-    tabs = []
+    options = options or RerunOptions()
+    ranges = ranges or {}
+    tabs = _compare_tabs(series_paths, bodies, ranges, options)
     for body in bodies:
         prefix = f"/series/{_entity_part(body)}/"
-        plots = [
-            plot
-            for plot in SERIES_PLOTS
-            if any(path.startswith(f"{prefix}{plot.name}/") for path in series_paths)
-        ]
-        views = [
-            rrb.TimeSeriesView(origin=f"{prefix}{plot.name}", name=plot.title) for plot in plots
-        ]
+        views = []
+        for plot in SERIES_PLOTS:
+            paths = [f"{prefix}{plot.name}/{spec.name}" for spec in plot.series]
+            if plot.contact or not any(path in series_paths for path in paths):
+                continue
+            views.append(
+                rrb.TimeSeriesView(
+                    origin=f"{prefix}{plot.name}",
+                    name=plot.heading(options),
+                    axis_y=_axis(_widest([ranges.get(path) for path in paths])),
+                )
+            )
         if views:
-            tabs.append(rrb.Grid(*views, name=body))
-    scene = rrb.Spatial3DView(origin="/world", name="3D scene")
-    layout = rrb.Horizontal(scene, rrb.Tabs(*tabs), column_shares=[1, 1]) if tabs else scene
-    return rrb.Blueprint(layout, collapse_panels=False)
+            tabs.append(rrb.Grid(*views, grid_columns=3, name=body))
+    names = [str(tab.name) for tab in tabs]
+    if active_tab is not None and active_tab not in names:
+        raise UsageError(f"no tab {active_tab!r}; tabs are {', '.join(names)}")
+    active = None if active_tab is None else names.index(active_tab)
+    follow, overview = _scene_views(bodies, cameras)
+    notes = rrb.TextDocumentView(origin="/info", name="Notes")
+    left = rrb.Vertical(follow, overview, notes, row_shares=[5, 2, 3])
+    layout = (
+        rrb.Horizontal(left, rrb.Tabs(*tabs, active_tab=active), column_shares=[2, 3])
+        if tabs
+        else left
+    )
+    return rrb.Blueprint(
+        layout,
+        rrb.BlueprintPanel(state="collapsed"),
+        rrb.SelectionPanel(state="collapsed"),
+        rrb.TimePanel(timeline=DISTANCE_TIMELINE, state="collapsed"),
+    )

@@ -10,10 +10,13 @@ from typing import Any
 import numpy as np
 import pytest
 import rerun as rr
+from analytic_curves import circle
 from inspection_data import seed_results
 from rerun.chunk import RrdReader
-from rrd_chunks import column, read_chunks, rows, scalars
+from rrd_chunks import column, read_blueprint, read_chunks, rows, scalars, views
 
+from frenet import __version__
+from frenet.analysis import Results, analyze
 from frenet.errors import UsageError
 from frenet.rerun_bridge import (
     DISTANCE_TIMELINE,
@@ -23,6 +26,37 @@ from frenet.rerun_bridge import (
     save_rrd,
     stream_results,
 )
+from frenet.trajectory import Recording, Trajectory
+
+PER_BODY_PLOTS = {
+    "offset_lateral_mm",
+    "offset_vertical_mm",
+    "angle_of_attack_deg",
+    "bank_deg",
+    "centrifugal_N",
+    "gravity_N",
+    "curvature_1pm",
+    "radius_m",
+    "balance_speed_mps",
+    "heading_deg",
+}
+
+
+def vectors(frame: Any, prefix: str, unit: str = "") -> np.ndarray:
+    return frame[[f"{prefix}_{axis}{unit}" for axis in "xyz"]].to_numpy()
+
+
+def with_columns(results: Results, **columns: dict[str, Any]) -> Results:
+    """The results with columns replaced or added, per body."""
+    frames = {name: frame.assign(**columns.get(name, {})) for name, frame in results.frames.items()}
+    return Results(
+        frames=frames,
+        summary=results.summary,
+        metadata=results.metadata,
+        bodies=results.bodies,
+        tables=results.tables,
+        track=results.track,
+    )
 
 
 def test_saved_recording_has_layout_rows_and_values(
@@ -45,47 +79,129 @@ def test_saved_recording_has_layout_rows_and_values(
     for name in (
         "curvature_1pm/frenet",
         "curvature_1pm/track",
-        "angles_deg/phi",
-        "angles_deg/track_bank",
+        "bank_deg/phi",
+        "bank_deg/track_bank",
         "centrifugal_N/track",
         "gravity_N/track_plane",
         "balance_speed_mps/track",
-        "angle_of_attack_deg/angle_of_attack",
-        "offset_mm/lateral",
+        "angle_of_attack_deg/velocity_angle",
+        "offset_lateral_mm/lateral",
+        "offset_vertical_mm/vertical",
+        "heading_deg/psi",
         "flange_force_N/left",
     ):
         assert rows(chunks[f"/series/wheelset_front/{name}"]) == count, name
 
-    # Values: φ in degrees, centrifugal magnitudes, lateral offset in mm.
-    phi = chunks["/series/wheelset_front/angles_deg/phi"]
+    # Values: φ in degrees, centrifugal magnitudes, offsets in mm, in separate plots.
+    phi = chunks["/series/wheelset_front/bank_deg/phi"]
     np.testing.assert_allclose(scalars(phi), np.degrees(front["phi_rad"]), rtol=1e-12)
     track_force = scalars(chunks["/series/wheelset_front/centrifugal_N/track"])
     np.testing.assert_allclose(track_force, np.abs(front["track_centrifugal_force_N"]), rtol=1e-12)
-    lateral = scalars(chunks["/series/wheelset_front/offset_mm/lateral"])
+    lateral = scalars(chunks["/series/wheelset_front/offset_lateral_mm/lateral"])
     np.testing.assert_allclose(lateral, 1e3 * front["lateral_offset_m"], rtol=1e-12)
+    vertical = scalars(chunks["/series/wheelset_front/offset_vertical_mm/vertical"])
+    np.testing.assert_allclose(vertical, 1e3 * front["vertical_offset_m"], rtol=1e-12)
 
-    # Timelines: the duration in ns and the chainage in mm.
+    # Timelines: the duration in ns and the chainage in whole metres.
     times = column(phi, TIME_TIMELINE)
     assert [t.value for t in times[:3]] == [round(x * 1e9) for x in front["time_s"][:3]]
     distance = np.array(column(phi, DISTANCE_TIMELINE))
-    np.testing.assert_array_equal(distance, np.round(front["s_track_m"] * 1e3).astype(np.int64))
-
-    # Blueprint: the 3D scene and one time series view per plot and body.
-    views = {}
-    for chunk in reader.stream(store=reader.blueprints()[0]):
-        batch = chunk.to_record_batch()
-        if "ViewBlueprint:space_origin" in batch.schema.names:
-            origin = batch.column("ViewBlueprint:space_origin").to_pylist()[0][0]
-            views[origin] = batch.column("ViewBlueprint:class_identifier").to_pylist()[0][0]
-    assert views.pop("/world") == "3D"
-    plots = {path.rsplit("/", 1)[0] for path in summary.entity_paths if path.startswith("/series")}
-    assert set(views) == plots
-    assert set(views.values()) == {"TimeSeries"}
-    assert "/series/wheelset_rear/flange_force_N" in views
+    np.testing.assert_array_equal(distance, np.round(front["s_track_m"]).astype(np.int64))
+    # The 3D entities of the rear body are indexed by the front body's distance at the same
+    # instant, so that on the distance timeline the bodies keep their places.
+    rear = results.frames["wheelset_rear"]
+    scene = np.array(column(chunks["/world/bodies/wheelset_rear/position"], DISTANCE_TIMELINE))
+    np.testing.assert_array_equal(scene, np.round(front["s_track_m"]).astype(np.int64))
+    own = np.array(column(chunks["/series/wheelset_rear/bank_deg/phi"], DISTANCE_TIMELINE))
+    np.testing.assert_array_equal(own, np.round(rear["s_track_m"]).astype(np.int64))
 
     # Series legend names are static.
-    names = column(chunks["static:/series/wheelset_front/angles_deg/phi"], "SeriesLines:names")
-    assert names == [["φ (Frenet bank)"]]
+    names = column(chunks["static:/series/wheelset_front/bank_deg/phi"], "SeriesLines:names")
+    assert names == [["φ"]]
+
+
+def test_blueprint_views_cameras_ranges_and_tabs(tmp_path: Path, results: Any, track: Any) -> None:
+    path = tmp_path / "run.rrd"
+    summary = save_rrd(results, path, track=track, progress=False)
+    blueprint = read_blueprint(path)
+    found = views(blueprint)
+    by_class: dict[str, list[dict[str, Any]]] = {}
+    for view in found:
+        by_class.setdefault(view["class"], []).append(view)
+
+    # Two 3D views: a camera following the first body at a few metres, and a top-down one.
+    scenes = {view["name"]: view for view in by_class["3D"]}
+    assert set(scenes) == {"Following wheelset_front", "Whole track from above"}
+    follow = scenes["Following wheelset_front"]["eye"]
+    assert follow["tracking_entity"] == ["/world/bodies/wheelset_front/position"]
+    start = results.frames["wheelset_front"][["x_m", "y_m", "z_m"]].to_numpy()[0]
+    eye, target = np.array(follow["position"][0]), np.array(follow["look_target"][0])
+    np.testing.assert_allclose(target, start, atol=1e-5)
+    assert 3.0 < np.linalg.norm(eye - target) < 15.0
+    overview = scenes["Whole track from above"]["eye"]
+    above = np.array(overview["position"][0]) - np.array(overview["look_target"][0])
+    assert above[:2] == pytest.approx([0.0, 0.0], abs=1e-6)
+    assert above[2] > 0.5 * float(track.length) / 3.0  # high enough to see the whole track
+    # The notes document is in the layout.
+    assert [view["origin"] for view in by_class["TextDocument"]] == ["/info"]
+
+    series = [view for view in by_class["TimeSeries"] if view["origin"] != "/series"]
+    for body in ("wheelset_front", "wheelset_rear"):
+        plots = {
+            view["origin"].rsplit("/", 1)[1]
+            for view in series
+            if view["origin"].startswith(f"/series/{body}/")
+        }
+        assert plots == PER_BODY_PLOTS, body
+    # Each view opens on the widest robust range of its series.
+    bank = next(view for view in series if view["origin"] == "/series/wheelset_front/bank_deg")
+    ranges = [summary.ranges[f"/series/wheelset_front/bank_deg/{name}"] for name in ("phi",)]
+    ranges.append(summary.ranges["/series/wheelset_front/bank_deg/track_bank"])
+    assert bank["range"] == pytest.approx(
+        [min(low for low, _ in ranges), max(high for _, high in ranges)]
+    )
+    assert bank["name"] == "Bank angle (deg)"
+    radius = next(view for view in series if view["origin"].endswith("/wheelset_front/radius_m"))
+    assert radius["name"] == "Radius (m, ≤ 5000)"
+
+    # Comparison across bodies and the wheel contact plots: the bodies' series, named and
+    # coloured per body (per wheel) by overrides.
+    compared = {
+        view["name"]: view for view in by_class["TimeSeries"] if view["origin"] == "/series"
+    }
+    assert set(compared) == {
+        "Lateral offset y_t (mm)",
+        "Angle of attack or velocity angle (deg)",
+        "Frenet bank φ (deg)",
+        "Centrifugal m ṡ²/R (N)",
+        "Flange force Y_f (N)",
+    }
+    offsets = compared["Lateral offset y_t (mm)"]
+    assert offsets["contents"] == [
+        "/series/wheelset_front/offset_lateral_mm/lateral",
+        "/series/wheelset_rear/offset_lateral_mm/lateral",
+    ]
+    names = {entity: values["SeriesLines:names"] for entity, values in offsets["overrides"].items()}
+    assert names == {
+        "/series/wheelset_front/offset_lateral_mm/lateral": ["wheelset_front"],
+        "/series/wheelset_rear/offset_lateral_mm/lateral": ["wheelset_rear"],
+    }
+    flange = compared["Flange force Y_f (N)"]
+    assert sorted(values["SeriesLines:names"][0] for values in flange["overrides"].values()) == [
+        "wheelset_front left",
+        "wheelset_front right",
+        "wheelset_rear left",
+        "wheelset_rear right",
+    ]
+
+    # The time panel opens on the distance timeline; the side panels are collapsed.
+    assert blueprint["/time_panel"]["TimePanelBlueprint:timeline"] == [DISTANCE_TIMELINE]
+    tabs = [
+        fields
+        for fields in blueprint.values()
+        if fields.get("ContainerBlueprint:container_kind") == [2]  # tabs
+    ]
+    assert len(tabs) == 1
 
 
 def test_scene_geometry_and_arrow_scales(tmp_path: Path, results: Any, track: Any) -> None:
@@ -102,21 +218,153 @@ def test_scene_geometry_and_arrow_scales(tmp_path: Path, results: Any, track: An
     left, right = column(chunks["static:/world/track/rails"], "LineStrips3D:strips")[0]
     gaps = np.linalg.norm(np.array(left) - np.array(right), axis=1)
     np.testing.assert_allclose(gaps, track.gauge_m, atol=1e-4)  # Rerun keeps float32
+    # Labels that would overprint (rails, bodies, arrows) are not drawn; the notes say.
+    for entity in ("track/rails", "bodies/wheelset_front/frenet_frame"):
+        assert column(chunks[f"static:/world/{entity}"], f"{_archetype(entity)}:show_labels") == [
+            [False]
+        ]
 
     front = results.frames["wheelset_front"]
     arrows = column(chunks["/world/bodies/wheelset_front/frenet_frame"], "Arrows3D:vectors")
     row = 200
-    tangent = front[["tangent_x", "tangent_y", "tangent_z"]].to_numpy()[row]
+    tangent = vectors(front, "tangent")[row]
     np.testing.assert_allclose(arrows[row][0], 3.0 * tangent, rtol=1e-6, atol=1e-6)
     lengths = np.linalg.norm(np.array(arrows[row]), axis=1)
     np.testing.assert_allclose(lengths, 3.0, rtol=1e-6)
 
+    # Forces: the outward centrifugal force, the motion-plane gravity along n_s and their sum.
     forces = column(chunks["/world/bodies/wheelset_front/forces"], "Arrows3D:vectors")
-    centrifugal = front[["centrifugal_x_N", "centrifugal_y_N", "centrifugal_z_N"]].to_numpy()[row]
-    np.testing.assert_allclose(forces[row][0], 2e-3 * centrifugal, rtol=1e-6, atol=1e-9)
-    normal = front[["normal_x", "normal_y", "normal_z"]].to_numpy()[row]
-    gravity = front["gravity_motion_plane_N"].to_numpy()[row]
-    np.testing.assert_allclose(forces[row][1], 2e-3 * gravity * normal, rtol=1e-6, atol=1e-9)
+    normal = vectors(front, "normal")[row]
+    magnitude = front["centrifugal_force_N"].to_numpy()[row]
+    sign = np.sign(front["curvature_signed_1pm"].to_numpy()[row])
+    outward = -sign * magnitude * normal
+    gravity = front["gravity_motion_plane_N"].to_numpy()[row] * normal
+    np.testing.assert_allclose(forces[row][0], 2e-3 * outward, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(forces[row][1], 2e-3 * gravity, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(forces[row][2], 2e-3 * (outward + gravity), rtol=1e-5, atol=1e-6)
+    # They start above the body, clear of the frame's n_s.
+    origins = column(chunks["/world/bodies/wheelset_front/forces"], "Arrows3D:origins")
+    position = front[["x_m", "y_m", "z_m"]].to_numpy()[row]
+    np.testing.assert_allclose(origins[row][0], position + np.array([0.0, 0.0, 0.5]), atol=1e-4)
+    np.testing.assert_allclose(origins[row][2], position + np.array([0.0, 0.0, 0.8]), atol=1e-4)
+
+
+def _archetype(entity: str) -> str:
+    return "Arrows3D" if entity.endswith("frame") else "LineStrips3D"
+
+
+@pytest.mark.parametrize("turn", ["left", "right"])
+def test_centrifugal_arrow_points_away_from_the_centre(tmp_path: Path, turn: str) -> None:
+    radius, speed, mass = 200.0, 20.0, 1000.0
+    curve = circle(radius, speed, turn=turn, duration=6.0)
+    body = Trajectory(name="car", t=curve.t, position=curve.position, mass=mass)
+    results = analyze(Recording.of(body), smoothing="finite")
+    frame = results.frames["car"]
+    # Whatever the vector columns hold, the arrow is built from the magnitude and κ_s.
+    results = with_columns(results, car={f"centrifugal_{axis}_N": np.nan for axis in "xyz"})
+    path = tmp_path / f"{turn}.rrd"
+    save_rrd(results, path, progress=False)
+    chunks = read_chunks(path)
+    forces = np.array(column(chunks["/world/bodies/car/forces"], "Arrows3D:vectors"))
+    centre = np.array([0.0, radius if turn == "left" else -radius, 0.0])
+    inner = slice(20, -20)  # away from the ends of the finite differences
+    outward = forces[inner, 0]
+    towards_centre = centre - curve.position[inner]
+    towards_centre /= np.linalg.norm(towards_centre, axis=1)[:, None]
+    cosine = np.einsum("ij,ij->i", outward, towards_centre) / np.linalg.norm(outward, axis=1)
+    np.testing.assert_allclose(cosine, -1.0, atol=1e-6)  # straight away from the centre
+    length = 1e-3 * RerunOptions().force_arrow_m_per_kilonewton * mass * speed**2 / radius
+    np.testing.assert_allclose(np.linalg.norm(outward, axis=1), length, rtol=1e-3)
+    # A flat curve has no motion-plane gravity: the sum is the centrifugal force.
+    np.testing.assert_allclose(forces[inner, 1], 0.0, atol=1e-6)
+    np.testing.assert_allclose(forces[inner, 2], outward, atol=1e-6)
+    assert ((frame["curvature_signed_1pm"].to_numpy()[inner] > 0) == (turn == "left")).all()
+
+
+def test_clipping_masking_and_robust_ranges(tmp_path: Path, results: Any) -> None:
+    front = results.frames["wheelset_front"]
+    count = len(front)
+    flags = np.zeros(count, dtype=np.int64)
+    flags[100:110] = 2  # φ undefined
+    flags[200:205] = 4  # zero-curvature limit
+    flags[300:303] = 64  # a bit this toolkit does not know yet: not trusted
+    phi = front["phi_rad"].to_numpy().copy()
+    phi[100:110] = np.radians(90.0)  # the spikes such samples carry
+    phi[400] = np.radians(-90.0)  # an unflagged spike
+    radius = front["radius_m"].to_numpy().copy()
+    radius[500:520] = 4.6e5
+    changed = with_columns(
+        results, wheelset_front={"flags": flags, "phi_rad": phi, "radius_m": radius}
+    )
+    path = tmp_path / "masked.rrd"
+    summary = save_rrd(changed, path, progress=False)
+    chunks = read_chunks(path)
+
+    shown = scalars(chunks["/series/wheelset_front/bank_deg/phi"])
+    hidden = flags != 0
+    assert np.isnan(shown[hidden]).all()  # gaps, not spikes
+    np.testing.assert_allclose(shown[~hidden], np.degrees(phi[~hidden]), rtol=1e-12)
+    gravity = scalars(chunks["/series/wheelset_front/gravity_N/motion_plane"])
+    assert np.isnan(gravity[hidden]).all()
+    # θ needs only the tangent: hidden at the unknown bit, shown where φ is undefined.
+    theta = scalars(chunks["/series/wheelset_front/heading_deg/theta"])
+    assert np.isnan(theta[300:303]).all()
+    assert np.isfinite(theta[100:110]).all()
+    # Flagged samples are marked in the bank angle plot.
+    marks = chunks["/series/wheelset_front/bank_deg/flagged"]
+    assert (
+        rows(marks)
+        == np.count_nonzero(hidden)
+        == summary.decimation["wheelset_front"].hidden_samples
+    )
+    np.testing.assert_array_equal(
+        np.array(column(marks, DISTANCE_TIMELINE)),
+        np.round(front["s_track_m"].to_numpy()[hidden]).astype(np.int64),
+    )
+    # n_s, b and the force arrows are zero where the motion plane is not trusted.
+    frame_arrows = np.array(
+        column(chunks["/world/bodies/wheelset_front/frenet_frame"], "Arrows3D:vectors")
+    )
+    assert not frame_arrows[hidden][:, 1:].any()
+    assert np.linalg.norm(frame_arrows[~hidden][:, 0], axis=1) == pytest.approx(1.0)
+    forces = np.array(column(chunks["/world/bodies/wheelset_front/forces"], "Arrows3D:vectors"))
+    assert not forces[hidden].any()
+
+    # Radii are drawn at most at the ceiling.
+    drawn = scalars(chunks["/series/wheelset_front/radius_m/frenet"])
+    ceiling = RerunOptions().radius_ceiling_m
+    assert np.nanmax(drawn) == ceiling
+    kept = np.isfinite(radius) & (flags != 64)  # R needs the tangent only
+    np.testing.assert_allclose(drawn[kept], np.minimum(radius[kept], ceiling))
+    assert np.isnan(drawn[300:303]).all()
+    # The range a view opens on leaves the lone spike out.
+    low, high = summary.ranges["/series/wheelset_front/bank_deg/phi"]
+    trusted = np.degrees(phi[~hidden])
+    assert low < np.percentile(trusted, 1.0)
+    assert high > np.percentile(trusted, 99.0)
+    assert low > -90.0
+
+    info = column(chunks["static:/info"], "TextDocument:text")[0][0]
+    assert f"frenet-toolkit {__version__}" in info
+    assert f"at most {ceiling:g} m" in info
+    assert "equal and opposite" in info
+
+
+def test_side_frame_offsets_are_drawn_about_their_median(tmp_path: Path, results: Any) -> None:
+    front = results.frames["wheelset_front"]
+    offset = front["lateral_offset_m"].to_numpy() + 1.0003  # a side frame 1 m left
+    changed = with_columns(results, wheelset_front={"lateral_offset_m": offset})
+    path = tmp_path / "frames.rrd"
+    save_rrd(changed, path, progress=False)
+    chunks = read_chunks(path)
+    drawn = scalars(chunks["/series/wheelset_front/offset_lateral_mm/lateral"])
+    np.testing.assert_allclose(drawn, 1e3 * offset - 1000.0, atol=1e-9)
+    names = column(
+        chunks["static:/series/wheelset_front/offset_lateral_mm/lateral"], "SeriesLines:names"
+    )
+    assert names == [["y_t − 1000 mm"]]
+    rear = scalars(chunks["/series/wheelset_rear/offset_lateral_mm/lateral"])
+    np.testing.assert_allclose(rear, 1e3 * results.frames["wheelset_rear"]["lateral_offset_m"])
 
 
 def test_decimation_is_applied_and_said(tmp_path: Path, results: Any) -> None:
@@ -135,7 +383,7 @@ def test_decimation_is_applied_and_said(tmp_path: Path, results: Any) -> None:
     assert rows(chunks["/world/bodies/wheelset_front/position"]) <= 100
     strip = column(chunks["static:/world/bodies/wheelset_front/trajectory"], "LineStrips3D:strips")
     assert len(strip[0][0]) <= 60
-    phi = chunks["/series/wheelset_front/angles_deg/phi"]
+    phi = chunks["/series/wheelset_front/bank_deg/phi"]
     assert rows(phi) <= 40
     # The envelope keeps the extremes of the series.
     degrees = np.degrees(results.frames["wheelset_front"]["phi_rad"].to_numpy())
@@ -157,15 +405,18 @@ def test_without_track_or_mass_logs_what_exists(tmp_path: Path) -> None:
     logged = {key.removeprefix("static:") for key in chunks}
     assert "/world/track/centreline" not in logged
     assert "/world/bodies/solo/forces" not in logged  # no mass: no force arrows
-    assert "/series/solo/angles_deg/phi" in logged
+    assert "/series/solo/bank_deg/phi" in logged
     assert not any(
-        p.startswith(("/series/solo/centrifugal_N", "/series/solo/offset_mm")) for p in logged
+        p.startswith(("/series/solo/centrifugal_N", "/series/solo/offset_lateral_mm"))
+        for p in logged
     )
-    assert "/series/solo/angles_deg/track_bank" not in summary.entity_paths
+    assert "/series/solo/bank_deg/track_bank" not in summary.entity_paths
     # Without a track the distance timeline is the arc length s_m.
-    phi = chunks["/series/solo/angles_deg/phi"]
+    phi = chunks["/series/solo/bank_deg/phi"]
     distance = np.array(column(phi, DISTANCE_TIMELINE))
-    np.testing.assert_array_equal(distance, np.round(results.frames["solo"]["s_m"] * 1e3))
+    np.testing.assert_array_equal(distance, np.round(results.frames["solo"]["s_m"]))
+    # One body: no comparison tab.
+    assert all(view["origin"] != "/series" for view in views(read_blueprint(path)))
 
 
 def test_save_into_missing_directory_is_a_usage_error(tmp_path: Path, results: Any) -> None:
@@ -185,7 +436,7 @@ def test_stream_and_live_to_a_local_grpc_server(results: Any) -> None:
     url = server.serve_grpc(grpc_port=free_port())
     try:
         summary = stream_results(results, connect=url, progress=False)
-        assert "/series/wheelset_front/angles_deg/phi" in summary.entity_paths
+        assert "/series/wheelset_front/bank_deg/phi" in summary.entity_paths
         with LiveLogger.open(connect=url) as live:
             assert live.log(0.0, {"wheelset": (0.0, 0.0, 0.0)}, force=True)
     finally:

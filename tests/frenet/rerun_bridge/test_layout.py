@@ -1,12 +1,15 @@
-"""Rerun bridge layout: the series envelope and the options' checks."""
+"""Rerun bridge layout: the series envelope, the options' checks and the blueprint's tabs."""
 
 from __future__ import annotations
+
+import math
+from typing import Any
 
 import numpy as np
 import pytest
 
 from frenet.errors import UsageError
-from frenet.rerun_bridge import RerunOptions, envelope_indices
+from frenet.rerun_bridge import RerunOptions, envelope_indices, results_blueprint
 
 
 def test_envelope_keeps_extremes_and_bounds_rows() -> None:
@@ -29,3 +32,15 @@ def test_options_are_checked() -> None:
         RerunOptions(max_series_rows=1)
     with pytest.raises(UsageError, match="frame_arrow_m"):
         RerunOptions(frame_arrow_m=0.0)
+
+
+def test_ceilings_are_checked_and_tabs_named(results: Any) -> None:
+    with pytest.raises(UsageError, match="radius_ceiling_m"):
+        RerunOptions(radius_ceiling_m=-1.0)
+    with pytest.raises(UsageError, match="balance_speed_ceiling_mps"):
+        RerunOptions(balance_speed_ceiling_mps=math.inf)
+    paths = ["/series/wheelset_front/bank_deg/phi", "/series/wheelset_rear/bank_deg/phi"]
+    bodies = list(results.frames)
+    assert results_blueprint(paths, bodies, active_tab="wheelset_rear") is not None
+    with pytest.raises(UsageError, match="no tab 'nobody'; tabs are Bodies compared"):
+        results_blueprint(paths, bodies, active_tab="nobody")
