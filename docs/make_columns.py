@@ -255,13 +255,18 @@ DETAILS: dict[str, Detail] = {
         "curvature-continuous; the toolkit's designed tracks are.",
     ),
     "track_bank_rad": Detail(
-        "φ_t = atan(h/G), h the signed superelevation, G the gauge.",
+        "sin φ_t = h/b: h the signed superelevation (cant), b the track's cant reference "
+        "`cant_reference_m`, the rail-head centre distance over which h is measured (EN 13803, "
+        "AREMA; default gauge + 0.065 m, 1.500 m for standard gauge). Under the track's "
+        "`cant_rule: tangent`, tan φ_t = h/b (the seed's eq. 6.2 with b = G).",
         "eq. 6.2",
-        "Positive for a left curve (right rail raised), the sign convention of φ.",
+        "Positive for a left curve (right rail raised), the sign convention of φ. h = 100 mm "
+        "over 1.500 m gives 3.823°; the seed's atan(h/1.435) gave 3.986°. The `seed-300m` "
+        "preset keeps the seed's convention (tangent over 1.435 m).",
     ),
     "superelevation_m": Detail(
-        "h, the height of the high rail above the low rail; positive when the right rail is "
-        "raised.",
+        "h, the height of the high rail's head centre above the low rail's, over the track's "
+        "cant reference; positive when the right rail is raised.",
         "eq. 6.2",
         "By default the low rail keeps the design grade (pivot `low-rail`).",
     ),
@@ -307,10 +312,12 @@ DETAILS: dict[str, Detail] = {
         _NO_MASS,
     ),
     "track_balance_speed_mps": Detail(
-        "V = √(g R_t tan φ_t) = √(g R_t h/G).",
+        "V = √(g R_t tan φ_t), with φ_t of `track_bank_rad`; √(g R_t h/G) under the seed's "
+        "convention.",
         "eqs. 6.2, 6.6",
         "NaN where R_t tan φ_t ≤ 0 (tangents, or superelevation against the curve). For "
-        "seed-300m's curve, R_t = 582 m and h = 76.2 mm: 17.4 m/s.",
+        "seed-300m's curve, R_t = 582 m and h = 76.2 mm: 17.4 m/s; the same curve with the "
+        "default convention (h over 1.500 m): 17.04 m/s.",
     ),
     "cant_deficiency_rad": Detail(
         "sign(κ_t) (atan(V² κ_t / g) − φ_t).",

@@ -97,7 +97,8 @@ TRACK_COLUMNS: dict[str, str] = {
     "vertical_offset_m": "offset from the centreline along the track normal U",
     "section": "track section the sample lies in, e.g. 2:curve",
     "track_curvature_1pm": "signed horizontal track curvature (left +)",
-    "track_bank_rad": "track bank angle φ_t = atan(h/G), signed like φ",
+    "track_bank_rad": "track bank angle φ_t, sin φ_t = h/b over the rail-head centres b "
+    "(the track's cant rule), signed like φ",
     "superelevation_m": "signed superelevation h (right rail raised +)",
     "r_s1": "cosine between trajectory and track tangents, t·T",
     "forward_speed_mps": "speed along the centreline, ṡ r_s1",

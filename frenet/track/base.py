@@ -12,16 +12,21 @@ Canted track frame along the centreline (PHYSICS.md "Track geometry", seed 6.2-6
   ``L = cos φ_t N_h − sin φ_t U_0`` with ``U_0 = T × N_h`` (the un-banked up).
 * ``U = T × L = cos φ_t U_0 + sin φ_t N_h``: normal to the track plane, upwards.
 
-The bank angle ``φ_t = atan(h / G)`` uses the signed superelevation h (positive when
-the right rail is raised, as in a left-hand curve) and the gauge G, so it has the sign
-of the motion's Frenet bank angle φ: for a left curve the left side is lower, L points
-slightly down and φ_t > 0.
+The bank angle φ_t comes from the signed superelevation (cant) h (positive when the right
+rail is raised, as in a left-hand curve) over the cant reference b, the distance between
+the rail-head centres over which h is measured (EN 13803, AREMA: ≈ 1.500 m for standard
+gauge): with the cant rule ``"sine"`` (default) ``sin φ_t = h / b``, the cross-section
+turned rigidly about the low rail; with ``"tangent"`` ``tan φ_t = h / b``, the seed's
+eq. 6.2 with b = G (the ``seed-300m`` preset). φ_t has the sign of the motion's Frenet
+bank angle φ: for a left curve the left side is lower, L points slightly down and
+φ_t > 0.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import Any, Literal, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -29,16 +34,22 @@ from numpy.typing import ArrayLike, NDArray
 from frenet.errors import DataError
 
 __all__ = [
+    "CANT_RULES",
     "CHUNK_ROWS",
     "DEFAULT_GAUGE_M",
+    "RAIL_HEAD_ALLOWANCE_M",
+    "CantRule",
     "FloatArray",
     "IntArray",
     "Projection",
     "TrackModel",
     "TrackState",
+    "bank_angle",
+    "cant_problem",
     "canted_frame",
     "check_chainage",
     "chunked",
+    "default_cant_reference_m",
     "section_index",
     "section_label",
 ]
@@ -48,6 +59,15 @@ IntArray = NDArray[np.intp]
 
 #: Standard gauge in m.
 DEFAULT_GAUGE_M = 1.435
+#: The rail-head centres lie this much (m) farther apart than the gauge faces: half a
+#: head width (≈ 65–72 mm) on each side, rounded so that standard gauge gives the 1.500 m
+#: of EN 13803 and AREMA. Pass a track's own ``cant_reference_m`` for other rails.
+RAIL_HEAD_ALLOWANCE_M = 0.065
+
+CantRule = Literal["sine", "tangent"]
+#: How the bank angle follows from the cant h and the reference b: ``sin φ_t = h/b``
+#: (rigid cross-section, the standards' definition) or ``tan φ_t = h/b`` (seed eq. 6.2).
+CANT_RULES: tuple[CantRule, ...] = ("sine", "tangent")
 
 #: Rows evaluated at a time in bulk operations (keeps temporaries in the CPU cache).
 CHUNK_ROWS = 1 << 15
@@ -69,7 +89,8 @@ class TrackState:
         curvature_1pm: Signed horizontal curvature in 1/m, (N,); positive turning left.
         heading_rad: Heading of the tangent in the horizontal plane in rad, (N,).
         superelevation_m: Signed superelevation h in m, (N,); positive: right rail raised.
-        bank_rad: Track bank angle φ_t = atan(h/G) in rad, (N,).
+        bank_rad: Track bank angle φ_t in rad, (N,): asin(h/b), or atan(h/b) under the
+            tangent cant rule (b the cant reference).
         section: Section index, (N,) int.
         section_labels: Label of every section of the track, such as ``"2:curve"``.
         dposition_ds: dc/ds, (N, 3), dimensionless (not unit length where the track climbs).
@@ -134,7 +155,17 @@ class TrackModel(Protocol):
 
     @property
     def gauge_m(self) -> float:
-        """Gauge G in m (used for the bank angle atan(h/G))."""
+        """Gauge G in m."""
+        ...
+
+    @property
+    def cant_reference_m(self) -> float:
+        """Cant reference b in m: the rail-head centre distance over which h is measured."""
+        ...
+
+    @property
+    def cant_rule(self) -> CantRule:
+        """``"sine"`` (sin φ_t = h/b) or ``"tangent"`` (tan φ_t = h/b)."""
         ...
 
     @property
@@ -222,6 +253,50 @@ def section_index(section_starts_m: FloatArray, s: FloatArray) -> IntArray:
     """
     index = np.searchsorted(section_starts_m, s, side="right") - 1
     return np.clip(index, 0, len(section_starts_m) - 1).astype(np.intp)
+
+
+def default_cant_reference_m(gauge_m: float) -> float:
+    """Return the default cant reference for a gauge: G + :data:`RAIL_HEAD_ALLOWANCE_M`, m.
+
+    Args:
+        gauge_m: Gauge G in m.
+    """
+    return round(float(gauge_m) + RAIL_HEAD_ALLOWANCE_M, 9)
+
+
+def cant_problem(gauge_m: float, cant_reference_m: Any, cant_rule: Any) -> tuple[str, str] | None:
+    """Return ``(field, message)`` for an invalid cant reference or rule, or None.
+
+    Args:
+        gauge_m: Gauge G in m (already checked).
+        cant_reference_m: Rail-head centre distance b in m; at least the gauge.
+        cant_rule: One of :data:`CANT_RULES`.
+    """
+    if (
+        isinstance(cant_reference_m, bool)
+        or not isinstance(cant_reference_m, (int, float))
+        or not math.isfinite(cant_reference_m)
+        or cant_reference_m < gauge_m
+    ):
+        return "cant_reference_m", (
+            f"must be a number >= gauge_m ({gauge_m:g} m: the rail-head centres lie outside "
+            f"the gauge faces), got {cant_reference_m!r}"
+        )
+    if cant_rule not in CANT_RULES:
+        return "cant_rule", f"must be one of {', '.join(CANT_RULES)}, got {cant_rule!r}"
+    return None
+
+
+def bank_angle(superelevation_m: FloatArray, cant_reference_m: float, cant_rule: str) -> FloatArray:
+    """Return the track bank angle φ_t in rad from the cant, (N,) (module docstring).
+
+    Args:
+        superelevation_m: Signed cant h in m, (N,); |h| below the cant reference.
+        cant_reference_m: Cant reference b in m.
+        cant_rule: ``"sine"`` (sin φ_t = h/b) or ``"tangent"`` (tan φ_t = h/b).
+    """
+    ratio = np.asarray(superelevation_m, dtype=np.float64) / cant_reference_m
+    return np.arcsin(ratio) if cant_rule == "sine" else np.arctan(ratio)
 
 
 def canted_frame(

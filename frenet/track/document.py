@@ -1,7 +1,8 @@
 """Checks shared by the track-document readers: the common header and field values.
 
 A track document (schema in :mod:`frenet.track.files`) starts with the fields every
-track has (``format``, ``version``, ``name``, ``gauge_m``) and then holds either
+track has (``format``, ``version``, ``name``, ``gauge_m``, and optionally
+``cant_reference_m`` and ``cant_rule``) and then holds either
 ``sections`` (a designed track, :meth:`frenet.track.Track.from_dict`) or a
 ``centreline`` (a measured one, :meth:`frenet.track.MeasuredTrack.from_dict`). Every
 error starts with the source and the field path, e.g. ``track.yaml: gauge_m: must be > 0``.
@@ -14,7 +15,7 @@ from collections.abc import Mapping
 from typing import Any, NamedTuple
 
 from frenet.errors import DataError
-from frenet.track.base import DEFAULT_GAUGE_M
+from frenet.track.base import DEFAULT_GAUGE_M, CantRule, cant_problem, default_cant_reference_m
 
 __all__ = [
     "COMMON_FIELDS",
@@ -29,7 +30,7 @@ __all__ = [
 FORMAT = "frenet-track"
 VERSION = 1
 #: Fields of every track document.
-COMMON_FIELDS = ("format", "version", "name", "gauge_m")
+COMMON_FIELDS = ("format", "version", "name", "gauge_m", "cant_reference_m", "cant_rule")
 
 
 class Header(NamedTuple):
@@ -39,11 +40,16 @@ class Header(NamedTuple):
         name: Track name.
         gauge_m: Gauge in m, > 0.
         measured: True for a measured track (``centreline``), False for a designed one.
+        cant_reference_m: Cant reference (rail-head centre distance) in m; default
+            gauge + 0.065 (1.500 for standard gauge).
+        cant_rule: ``"sine"`` (default) or ``"tangent"``.
     """
 
     name: str
     gauge_m: float
     measured: bool
+    cant_reference_m: float
+    cant_rule: CantRule
 
 
 def finite_number(value: Any, where: str) -> float:
@@ -103,10 +109,15 @@ def read_header(data: Any, source: str, default_name: str) -> Header:
     gauge = finite_number(data.get("gauge_m", DEFAULT_GAUGE_M), f"{source}: gauge_m")
     if gauge <= 0:
         raise DataError(f"{source}: gauge_m: must be > 0, got {gauge!r}")
+    reference = data.get("cant_reference_m", default_cant_reference_m(gauge))
+    rule = data.get("cant_rule", "sine")
+    problem = cant_problem(gauge, reference, rule)
+    if problem is not None:
+        raise DataError(f"{source}: {problem[0]}: {problem[1]}")
     has_sections, has_centreline = "sections" in data, "centreline" in data
     if has_sections == has_centreline:
         raise DataError(
             f"{source}: sections: give either sections (designed track) or centreline "
             "(measured track)"
         )
-    return Header(name, gauge, has_centreline)
+    return Header(name, gauge, has_centreline, float(reference), rule)

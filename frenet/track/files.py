@@ -9,6 +9,10 @@ Schema, version 1 (a designed track has ``sections``, a measured one ``centrelin
     version: 1                  # required
     name: seed-300m             # optional; default: the file stem, else "track"
     gauge_m: 1.435              # optional, > 0; default 1.435
+    cant_reference_m: 1.5       # optional, >= gauge_m: rail-head centre distance over which
+                                #   the superelevation is measured; default gauge_m + 0.065
+    cant_rule: sine             # optional: sine (sin φ_t = h/b, default) or tangent
+                                #   (tan φ_t = h/b, the seed's eq. 6.2)
     # designed track
     pivot: low-rail             # optional: low-rail (default) | centreline
     start:                      # optional; all fields default to 0

@@ -13,7 +13,10 @@ section's start, 1 at its end):
 * design grade ``g(u)`` linear (constant outside spirals), design profile ``z_d = ∫ g``;
   a tangent or curve given another grade than the previous end grade starts with a slope
   change (there are no vertical curves);
-* signed superelevation ``h(u)`` linear (constant outside spirals).
+* signed superelevation ``h(u)`` linear (constant outside spirals), measured over the
+  cant reference b (the rail-head centre distance, default gauge + 0.065 m = 1.500 m for
+  standard gauge); the bank angle is ``asin(h/b)``, or ``atan(h/b)`` with
+  ``cant_rule="tangent"`` (the seed's eq. 6.2, see :mod:`frenet.track.base`).
 
 Superelevation pivot: with ``pivot="low-rail"`` (default) the low rail keeps the design
 profile and the high rail is raised by |h|, so the centreline sits |h|/2 above the design
@@ -35,12 +38,16 @@ from numpy.typing import ArrayLike
 from frenet.errors import DataError
 from frenet.track.base import (
     DEFAULT_GAUGE_M,
+    CantRule,
     FloatArray,
     IntArray,
     Projection,
     TrackState,
+    bank_angle,
+    cant_problem,
     canted_frame,
     check_chainage,
+    default_cant_reference_m,
     section_index,
     section_label,
 )
@@ -124,6 +131,9 @@ class Track:
         gauge_m: Gauge G in m (default 1.435).
         pivot: Superelevation pivot, ``"low-rail"`` (default) or ``"centreline"``
             (see the module docstring).
+        cant_reference_m: Cant reference b in m, the rail-head centre distance over which
+            the superelevation is measured; None for gauge + 0.065 (1.500 for 1.435).
+        cant_rule: ``"sine"`` (sin φ_t = h/b, default) or ``"tangent"`` (tan φ_t = h/b).
         start_position_m: Design-profile position (x, y, z) of the start in m.
         start_heading_rad: Heading of the start tangent in rad (0 = +x, positive to the left).
         name: Track name.
@@ -141,9 +151,16 @@ class Track:
         start_position_m: tuple[float, float, float] = (0.0, 0.0, 0.0),
         start_heading_rad: float = 0.0,
         name: str = "track",
+        cant_reference_m: float | None = None,
+        cant_rule: CantRule = "sine",
     ) -> None:
         sections = tuple(sections)
         problem = track_problem(sections, gauge_m, pivot)
+        if problem is None:
+            reference = (
+                default_cant_reference_m(gauge_m) if cant_reference_m is None else cant_reference_m
+            )
+            problem = cant_problem(gauge_m, reference, cant_rule)
         if problem is not None:
             raise DataError(f"track {name!r}: {problem[0]}: {problem[1]}")
         start = np.asarray(start_position_m, dtype=np.float64)
@@ -158,6 +175,8 @@ class Track:
         self._name = str(name)
         self._sections = sections
         self._gauge_m = float(gauge_m)
+        self._cant_reference_m = float(reference)
+        self._cant_rule: CantRule = cant_rule
         self._pivot: Pivot = pivot
         self._start = start
         self._start_heading = float(start_heading_rad)
@@ -244,6 +263,16 @@ class Track:
         return self._gauge_m
 
     @property
+    def cant_reference_m(self) -> float:
+        """Cant reference b in m (rail-head centre distance)."""
+        return self._cant_reference_m
+
+    @property
+    def cant_rule(self) -> CantRule:
+        """``"sine"`` (sin φ_t = h/b) or ``"tangent"`` (tan φ_t = h/b)."""
+        return self._cant_rule
+
+    @property
     def pivot(self) -> Pivot:
         """Superelevation pivot, ``"low-rail"`` or ``"centreline"``."""
         return self._pivot
@@ -317,7 +346,7 @@ class Track:
         position[:, 0] = self._piece_xy[piece, 0] + dx
         position[:, 1] = self._piece_xy[piece, 1] + dy
         position[:, 2] = z
-        bank = np.arctan(h / self._gauge_m)
+        bank = bank_angle(h, self._cant_reference_m, self._cant_rule)
         tangent, lateral, up = canted_frame(dposition, bank)
         return TrackState(
             s_m=values,
@@ -358,6 +387,8 @@ class Track:
             "version": 1,
             "name": self._name,
             "gauge_m": self._gauge_m,
+            "cant_reference_m": self._cant_reference_m,
+            "cant_rule": self._cant_rule,
             "pivot": self._pivot,
             "start": {"x_m": x, "y_m": y, "z_m": z, "heading_rad": self._start_heading},
             "sections": [section.to_dict() for section in self._sections],
@@ -406,10 +437,13 @@ class Track:
             start_position_m=(x, y, z),
             start_heading_rad=heading,
             name=header.name,
+            cant_reference_m=header.cant_reference_m,
+            cant_rule=header.cant_rule,
         )
 
     def __repr__(self) -> str:
         return (
             f"Track({self._name!r}, {len(self._sections)} sections, {self.length:g} m, "
-            f"gauge {self._gauge_m:g} m, pivot {self._pivot})"
+            f"gauge {self._gauge_m:g} m, cant over {self._cant_reference_m:g} m "
+            f"({self._cant_rule}), pivot {self._pivot})"
         )

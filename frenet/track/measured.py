@@ -14,7 +14,9 @@ ones are removed.
 
 The chainage is the file's s column shifted to start at 0 (cumulative 3-D chord length
 when there is no s column). The cant is the signed superelevation in m: positive when the
-right rail is higher (a left-hand curve), as in :mod:`frenet.track.sections`. The
+right rail is higher (a left-hand curve), as in :mod:`frenet.track.sections`, measured
+over the cant reference (rail-head centre distance, default gauge + 0.065 m) with the cant
+rule of :mod:`frenet.track.base`. The
 centreline heights are used as measured (no pivot is applied). The whole centreline is
 one section labelled ``"0:measured"``.
 
@@ -39,11 +41,15 @@ from numpy.typing import ArrayLike
 from frenet.errors import DataError
 from frenet.track.base import (
     DEFAULT_GAUGE_M,
+    CantRule,
     FloatArray,
     Projection,
     TrackState,
+    bank_angle,
+    cant_problem,
     canted_frame,
     check_chainage,
+    default_cant_reference_m,
 )
 from frenet.track.document import COMMON_FIELDS, check_fields, finite_number, read_header
 from frenet.track.projection import DEFAULT_MAX_OFFSET_M, project
@@ -83,6 +89,9 @@ class MeasuredTrack:
         smoothing_wavelength_m: Half-power wavelength of the smoothing in m, or None for
             generalised cross-validation (see the module docstring).
         name: Track name, used in messages.
+        cant_reference_m: Cant reference b in m (rail-head centre distance); None for
+            gauge + 0.065.
+        cant_rule: ``"sine"`` (sin φ_t = h/b, default) or ``"tangent"`` (tan φ_t = h/b).
 
     Raises:
         DataError: If the arrays have the wrong shape, hold NaN, s does not increase or
@@ -98,6 +107,8 @@ class MeasuredTrack:
         gauge_m: float = DEFAULT_GAUGE_M,
         smoothing_wavelength_m: float | None = None,
         name: str = "measured",
+        cant_reference_m: float | None = None,
+        cant_rule: CantRule = "sine",
     ) -> None:
         where = f"track {name!r}"
         position = np.array(position_m, dtype=np.float64)
@@ -133,6 +144,16 @@ class MeasuredTrack:
             )
         if not (math.isfinite(gauge_m) and gauge_m > 0):
             raise DataError(f"{where}: gauge_m: must be > 0, got {gauge_m!r}")
+        reference = (
+            default_cant_reference_m(gauge_m) if cant_reference_m is None else cant_reference_m
+        )
+        problem = cant_problem(gauge_m, reference, cant_rule)
+        if problem is not None:
+            raise DataError(f"{where}: {problem[0]}: {problem[1]}")
+        if cant is not None and (np.abs(cant) >= reference).any():
+            raise DataError(
+                f"{where}: cant: must be smaller than cant_reference_m ({reference:g} m)"
+            )
         if smoothing_wavelength_m is not None and not (
             math.isfinite(smoothing_wavelength_m) and smoothing_wavelength_m > 0
         ):
@@ -142,6 +163,8 @@ class MeasuredTrack:
             )
         self._name = str(name)
         self._gauge_m = float(gauge_m)
+        self._cant_reference_m = float(reference)
+        self._cant_rule: CantRule = cant_rule
         self._smoothing = smoothing_wavelength_m
         self._samples_s = s.copy()
         self._samples_position = position
@@ -217,6 +240,16 @@ class MeasuredTrack:
         return self._gauge_m
 
     @property
+    def cant_reference_m(self) -> float:
+        """Cant reference b in m (rail-head centre distance)."""
+        return self._cant_reference_m
+
+    @property
+    def cant_rule(self) -> CantRule:
+        """``"sine"`` (sin φ_t = h/b) or ``"tangent"`` (tan φ_t = h/b)."""
+        return self._cant_rule
+
+    @property
     def smoothing_wavelength_m(self) -> float | None:
         """Half-power smoothing wavelength in m, or None for cross-validation."""
         return self._smoothing
@@ -247,7 +280,7 @@ class MeasuredTrack:
             if self._cant is None
             else np.asarray(self._cant(values), dtype=np.float64)
         )
-        bank = np.arctan(cant / self._gauge_m)
+        bank = bank_angle(cant, self._cant_reference_m, self._cant_rule)
         tangent, lateral, up = canted_frame(d1, bank)
         return TrackState(
             s_m=values,
@@ -295,6 +328,8 @@ class MeasuredTrack:
             "version": 1,
             "name": self._name,
             "gauge_m": self._gauge_m,
+            "cant_reference_m": self._cant_reference_m,
+            "cant_rule": self._cant_rule,
             "smoothing_wavelength_m": self._smoothing,
             "centreline": centreline,
         }
@@ -352,6 +387,8 @@ class MeasuredTrack:
                 gauge_m=header.gauge_m,
                 smoothing_wavelength_m=smoothing,
                 name=header.name,
+                cant_reference_m=header.cant_reference_m,
+                cant_rule=header.cant_rule,
             )
         except DataError as error:
             raise DataError(f"{source}: centreline: {error}") from None

@@ -5,6 +5,12 @@
 582.1 m), 60 m spiral, 60 m tangent; 300 m long, gauge 1.435 m, superelevation 3 in =
 76.2 mm in the curve (balance speed √(g R h/G) = 17.41 m/s, the seed's 17.4 m/s), level,
 pivot on the low rail, starting at the origin heading along +x.
+
+It keeps the seed's own cant convention, eq. 6.2: tan φ_t = h/G over the gauge G =
+1.435 m (``cant_reference_m=1.435``, ``cant_rule="tangent"``), because its 76.2 mm were
+inferred from the 17.4 m/s with that formula. Other tracks default to the standards'
+convention, sin φ_t = h/b over the rail-head centres b = 1.500 m, under which the same
+76.2 mm would bank the track by 2.912° instead of 3.040°.
 """
 
 from __future__ import annotations
@@ -48,6 +54,8 @@ def seed_300m() -> Track:
         ],
         gauge_m=1.435,
         name="seed-300m",
+        cant_reference_m=1.435,
+        cant_rule="tangent",
     )
 
 

@@ -13,7 +13,8 @@ Boocock's cant deficiency). Columns, each (N,):
 ``section``                     section label, e.g. ``"2:curve"`` (indices from 0); ``""``
                                 beyond the track ends
 ``track_curvature_1pm``         signed horizontal track curvature κ_t, 1/m (+ turning left)
-``track_bank_rad``              track bank angle φ_t = atan(h/G), rad (+ for a left curve)
+``track_bank_rad``              track bank angle φ_t, rad (+ for a left curve): asin(h/b)
+                                over the cant reference b, atan(h/b) under the tangent rule
 ``superelevation_m``            signed superelevation h, m (+: right rail raised)
 ``r_s1``                        t·T, cosine between the trajectory and track tangents
 ``forward_speed_mps``           V = ṡ r_s1, speed along the track tangent, m/s (6.4, 6.7)

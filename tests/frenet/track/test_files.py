@@ -272,3 +272,31 @@ def test_get_track_presets_and_files(tmp_path: Path, designed: Track) -> None:
     assert get_track(str(path)).to_dict() == designed.to_dict()
     with pytest.raises(UsageError, match=r"unknown track 'seed-301m': not a preset \(seed-300m\)"):
         get_track("seed-301m")
+
+
+def test_cant_convention_travels_in_files_and_recordings(tmp_path: Path, seed: Track) -> None:
+    # The seed's convention survives a file and the JSON carried in a recording; a file
+    # without the fields gets the standards' default over 1.500 m.
+    for track in (seed, track_from_json(track_to_json(seed))):
+        assert (track.cant_reference_m, track.cant_rule) == (1.435, "tangent")
+    document = seed.to_dict()
+    assert document["cant_reference_m"] == 1.435
+    assert document["cant_rule"] == "tangent"
+    del document["cant_reference_m"], document["cant_rule"]
+    default = track_from_dict(document)
+    assert (default.cant_reference_m, default.cant_rule) == (1.5, "sine")
+    assert default.evaluate([135.0]).bank_rad[0] == pytest.approx(np.arcsin(0.0762 / 1.5))
+    measured = track_from_dict(
+        {
+            "format": "frenet-track",
+            "version": 1,
+            "cant_reference_m": 1.6,
+            "centreline": {"x_m": [0.0, 1.0, 2.0, 3.0, 4.0], "y_m": [0.0] * 5, "z_m": [0.0] * 5,
+                           "cant_m": [0.08] * 5},
+        }
+    )  # fmt: skip
+    assert measured.cant_reference_m == 1.6
+    assert measured.evaluate([2.0]).bank_rad[0] == pytest.approx(np.arcsin(0.08 / 1.6))
+    bad = {**seed.to_dict(), "cant_rule": "cosine"}
+    with pytest.raises(DataError, match=r"^track: cant_rule: must be one of sine, tangent"):
+        track_from_dict(bad)

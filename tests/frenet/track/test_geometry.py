@@ -147,7 +147,9 @@ def test_bank_sign_follows_the_frenet_convention(seed: Track) -> None:
             Section("tangent", 30.0),
             Section("spiral", 60.0, "right", radius_m=582.0, superelevation_m=0.0762),
             Section("curve", 90.0, "right", radius_m=582.0, superelevation_m=0.0762),
-        ]
+        ],
+        cant_reference_m=1.435,
+        cant_rule="tangent",  # the seed's convention, as seed-300m
     ).evaluate([135.0])
     assert mirrored.curvature_1pm[0] == pytest.approx(-1 / 582.0)
     assert mirrored.bank_rad[0] == pytest.approx(-bank, rel=1e-15)
@@ -160,7 +162,9 @@ def test_low_rail_pivot_lifts_the_centreline_by_half_the_superelevation(seed: Tr
     s = np.array([10.0, 60.0, 135.0, 210.0, 280.0])
     z = seed.evaluate(s).position[:, 2]
     np.testing.assert_allclose(z, [0.0, 0.0381 / 2, 0.0762 / 2, 0.0381 / 2, 0.0], atol=1e-15)
-    centred = Track(seed.sections, pivot="centreline").evaluate(s)
+    centred = Track(
+        seed.sections, pivot="centreline", cant_reference_m=1.435, cant_rule="tangent"
+    ).evaluate(s)
     np.testing.assert_allclose(centred.position[:, 2], 0.0, atol=1e-15)
     np.testing.assert_allclose(centred.bank_rad, seed.evaluate(s).bank_rad, rtol=1e-15)
     # The low (left) rail keeps the design profile, the high rail is h above it.
@@ -170,6 +174,47 @@ def test_low_rail_pivot_lifts_the_centreline_by_half_the_superelevation(seed: Tr
     high_rail = state.position[0] - half * state.lateral[0]
     assert low_rail[2] == pytest.approx(0.0, abs=1e-15)
     assert high_rail[2] == pytest.approx(0.0762, rel=1e-12)
+
+
+def test_cant_is_measured_over_the_rail_head_centres() -> None:
+    # EN 13803 / AREMA: h over the rail-head centres, b = 1.500 m for standard gauge, and
+    # the cross-section turns rigidly: sin φ_t = h/b. h = 100 mm gives 3.823°, not the
+    # 3.986° of atan(h/1.435).
+    track = Track([Section("curve", 100.0, "left", radius_m=300.0, superelevation_m=0.1)])
+    assert track.cant_reference_m == 1.5
+    assert track.cant_rule == "sine"
+    state = track.evaluate([50.0])
+    assert np.degrees(state.bank_rad[0]) == pytest.approx(3.8226, abs=5e-5)
+    # The rail-head centres, b/2 either side along L, differ in height by h exactly.
+    left = state.position[0] + 0.75 * state.lateral[0]
+    right = state.position[0] - 0.75 * state.lateral[0]
+    assert right[2] - left[2] == pytest.approx(0.1, rel=1e-12)
+    # Other gauges: b = G + 0.065 m unless given; the tangent rule is the seed's eq. 6.2.
+    metre = Track([Section("curve", 100.0, "left", radius_m=300.0)], gauge_m=1.0)
+    assert metre.cant_reference_m == pytest.approx(1.065)
+    seed_like = Track(
+        [Section("curve", 100.0, "left", radius_m=300.0, superelevation_m=0.1)],
+        cant_reference_m=1.435,
+        cant_rule="tangent",
+    )
+    assert seed_like.evaluate([50.0]).bank_rad[0] == pytest.approx(np.arctan(0.1 / 1.435))
+
+
+def test_seed_track_keeps_the_seeds_cant_convention(seed: Track) -> None:
+    assert (seed.cant_reference_m, seed.cant_rule) == (1.435, "tangent")
+    assert seed.evaluate([135.0]).bank_rad[0] == pytest.approx(np.arctan(0.0762 / 1.435))
+
+
+@pytest.mark.parametrize(
+    ("reference", "rule", "message"),
+    [
+        (1.4, "sine", r"cant_reference_m: must be a number >= gauge_m"),
+        (1.5, "cosine", r"cant_rule: must be one of sine, tangent"),
+    ],
+)
+def test_bad_cant_convention_is_refused(reference: float, rule: str, message: str) -> None:
+    with pytest.raises(DataError, match=message):
+        Track([Section("tangent", 10.0)], cant_reference_m=reference, cant_rule=rule)  # type: ignore[arg-type]
 
 
 def test_grade_ramps_in_spirals_and_carries_on() -> None:

@@ -23,7 +23,10 @@ def survey(seed: Track) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def survey_track(survey) -> MeasuredTrack:
     """The survey fitted with cross-validated smoothing."""
     s, position, cant = survey
-    return MeasuredTrack(position, s, cant, name="survey")
+    # A survey of seed-300m, its cant measured in the seed's convention (tan φ_t = h/G).
+    return MeasuredTrack(
+        position, s, cant, name="survey", cant_reference_m=1.435, cant_rule="tangent"
+    )
 
 
 def test_exact_survey_reproduces_the_design(seed: Track, survey_track, away_from_joints) -> None:

@@ -105,11 +105,12 @@ def test_right_curve_signs() -> None:
     columns = track_relative(track, state.position, 20.0 * state.tangent)
     forces = track_forces(columns, 1000.0)
     assert columns["track_curvature_1pm"][0] == pytest.approx(-1 / 300)
-    assert columns["track_bank_rad"][0] == pytest.approx(-np.arctan(0.1 / 1.435))
+    bank = np.arcsin(0.1 / 1.5)  # the default: h over the rail-head centres, 1.500 m
+    assert columns["track_bank_rad"][0] == pytest.approx(-bank)
     assert columns["superelevation_m"][0] == pytest.approx(-0.1)
     assert forces["track_centrifugal_force_N"][0] == pytest.approx(-1000 * 400 / 300)
     assert forces["track_gravity_N"][0] < 0
-    assert forces["track_balance_speed_mps"][0] == pytest.approx(np.sqrt(G * 300 * 0.1 / 1.435))
+    assert forces["track_balance_speed_mps"][0] == pytest.approx(np.sqrt(G * 300 * np.tan(bank)))
 
 
 @pytest.mark.parametrize("angle", [0.01, -0.004, 0.3])
@@ -219,7 +220,7 @@ def test_cant_deficiency_is_positive_above_balance_speed_on_either_hand() -> Non
         )
         state = track.evaluate([60.0])
         forces = track_forces(track_relative(track, state.position, 20.0 * state.tangent), MASS)
-        bank = np.arctan(0.0762 / 1.435)
-        expected = np.arctan(20.0**2 / 582.0 / G) - bank  # 20 m/s > 17.4 m/s balance speed
+        bank = np.arcsin(0.0762 / 1.5)
+        expected = np.arctan(20.0**2 / 582.0 / G) - bank  # 20 m/s > 17.0 m/s balance speed
         assert forces["cant_deficiency_rad"][0] == pytest.approx(expected, rel=1e-12), hand
         assert forces["cant_deficiency_rad"][0] > 0
