@@ -15,9 +15,11 @@ Conventions shared by every table:
   end samples (trapezoid weights), so the durations of the sections of a body add up to
   the time it spent on the track, and a sample interval that straddles a joint is split
   between the two sections.
-* Statistics (min, max, mean, RMS, largest magnitude, first and last value) are plain
-  sample statistics over the finite values of a section (NaN and no warning where there
-  are none): for a uniformly sampled recording they are the time statistics.
+* Statistics (min, max, mean, RMS, largest magnitude, first and last value, median and
+  95th percentile of the magnitude) are plain sample statistics over the finite values of
+  a section (NaN and no warning where there are none): for a uniformly sampled recording
+  they are the time statistics. The median and the percentile are the robust figures: a
+  largest magnitude may rest on a single glitch or inflection.
 
 :func:`section_summary` computes the per-section statistics (tidy: one row per body,
 section and quantity); :func:`section_table` lays chosen ones out wide, one row per body
@@ -119,6 +121,8 @@ SECTION_COLUMNS: tuple[str, ...] = (
     "abs_max",
     "first",
     "last",
+    "median",
+    "abs_p95",
 )
 
 #: Columns of :func:`section_table` beyond body and section: name → (quantity, statistic),
@@ -131,10 +135,13 @@ SECTION_TABLE_COLUMNS: dict[str, tuple[str, str]] = {
     "time_end_s": ("time_s", "last"),
     "speed_mean_mps": ("speed_mps", "mean"),
     "track_bank_mean_rad": ("track_bank_rad", "mean"),
+    "phi_median_rad": ("phi_rad", "median"),
     "phi_mean_rad": ("phi_rad", "mean"),
     "phi_abs_max_rad": ("phi_rad", "abs_max"),
+    "centrifugal_force_median_N": ("centrifugal_force_N", "median"),
     "centrifugal_force_max_N": ("centrifugal_force_N", "max"),
     "track_centrifugal_force_max_N": ("track_centrifugal_force_N", "abs_max"),
+    "gravity_motion_plane_abs_p95_N": ("gravity_motion_plane_N", "abs_p95"),
     "gravity_motion_plane_abs_max_N": ("gravity_motion_plane_N", "abs_max"),
     "track_gravity_max_N": ("track_gravity_N", "abs_max"),
     "angle_of_attack_mean_rad": ("angle_of_attack_rad", "mean"),
@@ -321,13 +328,15 @@ class _Stats(NamedTuple):
     abs_max: float
     first: float
     last: float
+    median: float
+    abs_p95: float
 
 
 def _stats(values: FloatArray) -> _Stats:
     """Return the statistics of the finite values, (N,) in time order (NaN where none are)."""
     finite = _finite(values)
     if not finite.size:
-        return _Stats(0, *(math.nan,) * 7)
+        return _Stats(0, *(math.nan,) * 9)
     low, high = float(finite.min()), float(finite.max())
     return _Stats(
         int(finite.size),
@@ -338,6 +347,8 @@ def _stats(values: FloatArray) -> _Stats:
         max(abs(low), abs(high)),
         float(finite[0]),
         float(finite[-1]),
+        float(np.median(finite)),
+        float(np.percentile(np.abs(finite), 95)),
     )
 
 
@@ -359,7 +370,8 @@ def section_summary(
     the unit, repeated in ``unit``); ``samples`` counts its finite values in the section;
     ``duration_s`` is the time spent in the section, s; ``min``, ``max``, ``mean``, ``rms``
     (√(mean x²)), ``abs_max`` (largest |x|), ``first`` and ``last`` (the first and last
-    finite values in time order) are in the quantity's unit. Pivot on ``quantity`` for a
+    finite values in time order), ``median`` and ``abs_p95`` (95th percentile of |x|) are
+    in the quantity's unit. Pivot on ``quantity`` for a
     wide table, or see :func:`section_table`.
 
     Args:

@@ -99,6 +99,9 @@ def _at(row: dict[str, Any], stem: str) -> str:
 def print_sections(results: Any, out: TextIO) -> None:
     """Print the per-section comparison of Frenet and track quantities (with a track).
 
+    φ is given as its median (a hunting path's φ swings to ±90° at its inflections), the
+    forces as means (the track-based force is a mean quantity too).
+
     Bodies the flange table leaves out (those not riding on the centreline, such as the
     side frames of a bogie) show ``n/a`` in its columns.
     """
@@ -107,8 +110,9 @@ def print_sections(results: Any, out: TextIO) -> None:
         return
     flange = results.tables["flange"].set_index(["body", "section"])
     wide = sections.pivot_table(index=["body", "section"], columns="quantity", values="mean")
+    median = sections.pivot_table(index=["body", "section"], columns="quantity", values="median")
     print(
-        f"\n  {'section':<11} {'φ mean':>8} {'φ_t':>7} {'F_c mean':>9} {'m V²/R_t':>9} "
+        f"\n  {'section':<11} {'φ median':>8} {'φ_t':>7} {'F_c mean':>9} {'m V²/R_t':>9} "
         f"{'|y| max':>8} {'flange':>7}\n  {'':<11} {'deg':>8} {'deg':>7} {'N':>9} {'N':>9} "
         f"{'mm':>8} {'s':>7}",
         file=out,
@@ -126,7 +130,7 @@ def print_sections(results: Any, out: TextIO) -> None:
                 else (math.nan, math.nan)
             )
             print(
-                f"  {key[1]:<11} {math.degrees(row.get('phi_rad', math.nan)):8.3f} "
+                f"  {key[1]:<11} {math.degrees(median.loc[key].get('phi_rad', math.nan)):8.3f} "
                 f"{math.degrees(row.get('track_bank_rad', math.nan)):7.3f} "
                 f"{row.get('centrifugal_force_N', math.nan):9.1f} "
                 f"{abs(row.get('track_centrifugal_force_N', math.nan)):9.1f} "

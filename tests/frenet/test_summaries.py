@@ -187,6 +187,8 @@ def test_section_statistics_match_numpy() -> None:
             assert row["rms"] == pytest.approx(np.sqrt(np.mean(values**2)), rel=1e-12)
             assert row["abs_max"] == np.abs(values).max()
             assert (row["first"], row["last"]) == (values[0], values[-1])
+            assert row["median"] == pytest.approx(np.median(values), rel=1e-12)
+            assert row["abs_p95"] == pytest.approx(np.percentile(np.abs(values), 95), rel=1e-12)
     units = dict(zip(table["quantity"], table["unit"], strict=True))
     assert units == {
         "phi_rad": "rad",
@@ -196,6 +198,22 @@ def test_section_statistics_match_numpy() -> None:
     }
     phi_curve = table[(table["section"] == "2:curve") & (table["quantity"] == "phi_rad")]
     assert phi_curve.iloc[0]["samples"] == 59  # one NaN in the curve
+
+
+def test_section_median_is_robust_to_a_glitch() -> None:
+    # One glitched sample in a steady curve sets the largest magnitude, not the median.
+    count = 200
+    force = np.full(count, 600.0)
+    force[77] = 26_900.0
+    frame = pd.DataFrame(
+        {"time_s": 0.01 * np.arange(count), "section": "2:curve", "centrifugal_force_N": force}
+    )
+    row = section_summary({"car": frame}, quantities=("centrifugal_force_N",)).iloc[0]
+    assert row["abs_max"] == 26_900.0
+    assert row["median"] == 600.0
+    assert row["abs_p95"] == 600.0
+    wide = section_table({"car": frame}).iloc[0]
+    assert wide["centrifugal_force_median_N"] == 600.0
 
 
 def test_section_durations_add_up_to_the_time_on_track() -> None:
