@@ -16,7 +16,8 @@ Kinds (file stems), each drawn only when its columns exist and hold numbers:
                          on the first tangent section (Figs. 8, 19-22)
 ``gravity_component``    m g cosθ sinφ (osculating plane) against m g sinφ_t (track plane),
                          N, per body (Fig. 9)
-``angle_of_attack``      angle of attack (deg), per body (Figs. 13-14)
+``angle_of_attack``      angle of attack (deg), per body (Figs. 13-14), with the velocity's
+                         angle against the track (drawn alone without an orientation)
 ``flange_forces``        flange contact force per wheel (N), per body, from the columns
                          ``flange_force_left_N`` and ``flange_force_right_N`` (Figs. 15-16)
 ``lateral_deviation``    lateral offset from the centreline y_t (mm), per body
@@ -26,9 +27,17 @@ Kinds (file stems), each drawn only when its columns exist and hold numbers:
 The x axis is the track chainage s (m) when every body has ``s_track_m``, otherwise the
 time t (s) (``x="distance"`` or ``x="time"`` chooses). Section boundaries are dashed
 vertical lines: the track's section starts on a distance axis when a track is given,
-otherwise where the ``section`` column changes. Every data line carries a ``gid``
+otherwise where the ``section`` column changes; the sections are named along the top of
+the first panel (texts with the gid ``"section_name"``). Every data line carries a ``gid``
 ``"{body}:{column}"`` (comparisons: ``"{run}:{body}:{column}"``) and section lines the
 gid ``"section_boundary"``, so the drawn data can be inspected through the figure.
+
+Each figure has one title (the kind; panels are named by their body) and one legend, at
+the top. As in the viewer (:mod:`frenet.display`), motion-plane quantities (φ, the
+motion-plane gravity) are not drawn at samples whose flags do not let them through, and
+the Frenet kinds (curvature, centrifugal force, φ, gravity) open on a robust y range, the
+1st–99th percentile plus 10 %; a panel says how many samples lie beyond it and their
+extremes. Track-relative kinds (angle of attack, offsets, flange forces) show every value.
 """
 
 from __future__ import annotations
@@ -43,6 +52,7 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 import pandas as pd
 
+from frenet.display import PLANE_FLAGS, TANGENT_FLAGS, flags_of, robust_range, untrusted
 from frenet.errors import UsageError
 
 if TYPE_CHECKING:
@@ -76,13 +86,18 @@ RUN_COLOURS = ("tab:blue", "tab:orange")
 
 @dataclass(frozen=True)
 class _Series:
-    """One drawn quantity: column, legend label, scale (to display units), colour, magnitude."""
+    """One drawn quantity: column, label, scale, colour, magnitude and the bits that hide it.
+
+    ``scale`` converts to display units; ``mask`` holds the flag bits that hide a sample
+    (:mod:`frenet.display`; 0: none).
+    """
 
     column: str
     label: str
     scale: float = 1.0
     colour: str = "tab:blue"
     magnitude: bool = False
+    mask: int = 0
 
     def values(self, frame: pd.DataFrame) -> FloatArray | None:
         if self.column not in frame.columns:
@@ -90,18 +105,25 @@ class _Series:
         values = self.scale * np.asarray(frame[self.column], dtype=np.float64)
         if self.magnitude:
             values = np.abs(values)
+        if self.mask:
+            values = np.where(untrusted(flags_of(frame), self.mask), np.nan, values)
         return values if np.isfinite(values).any() else None
 
 
 @dataclass(frozen=True)
 class _Kind:
-    """A per-body figure kind: title, y label and its series (the first one is required)."""
+    """A per-body figure kind: title, y label, its series and whether the y range is robust.
+
+    A body is drawn when one of the series has numbers; a robust range suits the Frenet
+    quantities, which spike where the curvature is small.
+    """
 
     name: str
     title: str
     ylabel: str
     series: tuple[_Series, ...]
     inset: bool = False
+    robust: bool = False
 
 
 _DEG = math.degrees(1.0)
@@ -111,16 +133,17 @@ _PER_BODY: tuple[_Kind, ...] = (
         "Curvature",
         "κ (1/m)",
         (
-            _Series("curvature_signed_1pm", "κ_s motion (signed)"),
+            _Series("curvature_signed_1pm", "κ_s motion (signed)", mask=TANGENT_FLAGS),
             _Series("track_curvature_1pm", "κ_t track", colour="tab:red"),
         ),
+        robust=True,
     ),
     _Kind(
         "centrifugal_force",
         "Centrifugal force",
         "force (N)",
         (
-            _Series("centrifugal_force_N", "m ṡ²/R (motion trajectory)"),
+            _Series("centrifugal_force_N", "m ṡ²/R (motion trajectory)", mask=TANGENT_FLAGS),
             _Series(
                 "track_centrifugal_force_N",
                 "m V²/R_t (track geometry)",
@@ -128,31 +151,37 @@ _PER_BODY: tuple[_Kind, ...] = (
                 magnitude=True,
             ),
         ),
+        robust=True,
     ),
     _Kind(
         "frenet_bank_angle",
         "Frenet bank angle",
         "angle (deg)",
         (
-            _Series("phi_rad", "φ Frenet bank", _DEG),
+            _Series("phi_rad", "φ Frenet bank", _DEG, mask=PLANE_FLAGS),
             _Series("track_bank_rad", "φ_t track bank", _DEG, colour="tab:red"),
         ),
         inset=True,
+        robust=True,
     ),
     _Kind(
         "gravity_component",
         "Gravity component",
         "force (N)",
         (
-            _Series("gravity_motion_plane_N", "m g cosθ sinφ (osculating plane)"),
+            _Series("gravity_motion_plane_N", "m g cosθ sinφ (osculating plane)", mask=PLANE_FLAGS),
             _Series("track_gravity_N", "m g sinφ_t (track plane)", colour="tab:red"),
         ),
+        robust=True,
     ),
     _Kind(
         "angle_of_attack",
         "Angle of attack",
         "angle (deg)",
-        (_Series("angle_of_attack_rad", "angle of attack", _DEG),),
+        (
+            _Series("angle_of_attack_rad", "angle of attack", _DEG),
+            _Series("velocity_angle_rad", "velocity angle", _DEG, colour="tab:orange"),
+        ),
     ),
     _Kind(
         "flange_forces",
@@ -228,20 +257,102 @@ def _draw_boundaries(axes: Axes, boundaries: FloatArray) -> None:
         axes.axvline(position, gid="section_boundary", **SECTION_STYLE)
 
 
+def _section_spans(
+    frame: pd.DataFrame, mode: str, track: TrackModel | None
+) -> list[tuple[float, float, str]]:
+    """The sections on the x axis of ``frame``'s panel: (start, end, label) each."""
+    if mode == "distance" and track is not None:
+        starts = np.asarray(track.section_starts_m, dtype=np.float64)
+        ends = np.append(starts[1:], float(track.length))
+        return [
+            (float(a), float(b), str(label))
+            for a, b, label in zip(starts, ends, track.section_labels, strict=True)
+        ]
+    if "section" not in frame.columns:
+        return []
+    labels = frame["section"].astype(str).to_numpy()
+    x = _x_values(frame, mode)
+    cuts = np.flatnonzero(labels[1:] != labels[:-1]) + 1
+    spans = []
+    for first, stop in zip(np.r_[0, cuts], np.r_[cuts, len(labels)], strict=True):
+        if labels[first] and np.isfinite(x[first]) and np.isfinite(x[stop - 1]):
+            spans.append((float(x[first]), float(x[stop - 1]), str(labels[first])))
+    return spans
+
+
+def _name_sections(axes: Axes, spans: Sequence[tuple[float, float, str]]) -> None:
+    """Name the sections along the top of ``axes``, those wide enough for their name."""
+    low, high = axes.get_xlim()
+    for start, end, label in spans:
+        start, end = max(start, low), min(end, high)
+        if end - start < 0.04 * (high - low):
+            continue
+        axes.text(
+            0.5 * (start + end),
+            0.97,
+            label,
+            transform=axes.get_xaxis_transform(),
+            ha="center",
+            va="top",
+            fontsize=7,
+            color="0.3",
+            bbox={"facecolor": "white", "edgecolor": "none", "alpha": 0.7, "pad": 1.0},
+            gid="section_name",
+        )
+
+
+def _robust_limits(axes: Axes, values: Sequence[FloatArray]) -> None:
+    """Open ``axes`` on the robust range of ``values``; say what lies beyond it."""
+    extent = robust_range(values)
+    if extent is None:
+        return
+    low, high = extent
+    every = np.concatenate([np.asarray(v, dtype=np.float64).ravel() for v in values])
+    every = every[np.isfinite(every)]
+    beyond = every[(every < low) | (every > high)]
+    if beyond.size == 0:
+        return
+    axes.set_ylim(low, high)
+    axes.text(
+        0.995,
+        0.03,
+        f"{beyond.size} samples beyond the axis ({every.min():.4g} … {every.max():.4g})",
+        transform=axes.transAxes,
+        ha="right",
+        va="bottom",
+        fontsize=7,
+        color="0.3",
+        bbox={"facecolor": "white", "edgecolor": "none", "alpha": 0.7, "pad": 1.0},
+        gid="beyond_the_axis",
+    )
+
+
 def _finish(axes: Axes, title: str, ylabel: str) -> None:
     axes.set_title(title, fontsize=10, loc="left")
     axes.set_ylabel(ylabel)
     axes.grid(True, linewidth=0.3, alpha=0.6)
-    handles = axes.get_legend_handles_labels()[0]
+
+
+def _title(figure: Figure, text: str) -> None:
+    """The figure's one title, at the top left (the legend takes the top right)."""
+    figure.suptitle(text, x=0.01, ha="left", fontsize=12)
+
+
+def _figure_legend(figure: Figure, handles: Sequence[Any] | None = None) -> None:
+    """One legend above the panels: ``handles``, or the labelled lines of every panel."""
+    if handles is None:
+        found: dict[str, Any] = {}
+        for axes in figure.axes:
+            for handle, label in zip(*axes.get_legend_handles_labels(), strict=True):
+                found.setdefault(label, handle)
+        handles = list(found.values())
     if handles:
-        # Above the panel, right of the title, so it never hides the data.
-        axes.legend(
-            fontsize=8,
-            loc="lower right",
-            bbox_to_anchor=(1.0, 1.0),
+        figure.legend(
+            handles=list(handles),
+            loc="outside upper right",
             ncols=min(len(handles), 4),
+            fontsize=8,
             frameon=False,
-            borderaxespad=0.1,
         )
 
 
@@ -282,8 +393,27 @@ def _add_inset(axes: Axes, frame: pd.DataFrame, x: FloatArray, y: FloatArray, gi
 
 
 def _present(kind: _Kind, frames: Mapping[str, pd.DataFrame]) -> list[str]:
-    """Bodies whose frame has the kind's first series."""
-    return [name for name, frame in frames.items() if kind.series[0].values(frame) is not None]
+    """Bodies whose frame has numbers in one of the kind's series."""
+    return [
+        name
+        for name, frame in frames.items()
+        if any(series.values(frame) is not None for series in kind.series)
+    ]
+
+
+def _run_handles(kind: _Kind, runs: Sequence[tuple[str, Mapping[str, pd.DataFrame]]]) -> list[Any]:
+    """Legend of a comparison: one colour per run, one line style per series."""
+    from matplotlib.lines import Line2D
+
+    handles: list[Any] = [
+        Line2D([], [], color=RUN_COLOURS[index], linewidth=1.5, label=run)
+        for index, (run, _) in enumerate(runs)
+    ]
+    handles += [
+        Line2D([], [], color="0.25", linestyle="-" if index == 0 else ":", label=series.label)
+        for index, series in enumerate(kind.series)
+    ]
+    return handles
 
 
 def _per_body_figure(
@@ -298,7 +428,9 @@ def _per_body_figure(
     axes_list = figure.subplots(len(pairs), 1, sharex=True, squeeze=False)[:, 0]
     comparing = len(runs) > 1
     for axes, names in zip(axes_list, pairs, strict=True):
-        for run_index, ((run, frames), body) in enumerate(zip(runs, names, strict=True)):
+        drawn = []
+        for run_index, ((_, frames), body) in enumerate(zip(runs, names, strict=True)):
+            run = runs[run_index][0]
             frame = frames[body]
             x = _x_values(frame, mode)
             for series_index, series in enumerate(kind.series):
@@ -307,17 +439,20 @@ def _per_body_figure(
                     continue
                 colour = RUN_COLOURS[run_index] if comparing else series.colour
                 style = "-" if series_index == 0 else ":"
-                label = f"{run} {body}: {series.label}" if comparing else series.label
                 gid = f"{run}:{body}:{series.column}" if comparing else f"{body}:{series.column}"
-                axes.plot(x, y, style, color=colour, linewidth=0.9, label=label, gid=gid)
+                axes.plot(x, y, style, color=colour, linewidth=0.9, label=series.label, gid=gid)
+                drawn.append(y)
                 if kind.inset and series_index == 0 and not comparing:
                     _add_inset(axes, frame, x, y, gid)
         _draw_boundaries(axes, _boundaries(runs[0][1][names[0]], mode, track))
-        title = " / ".join(dict.fromkeys(names)) if comparing else names[0]
-        _finish(axes, f"{kind.title}: {title}", kind.ylabel)
+        if kind.robust:
+            _robust_limits(axes, drawn)
+        _finish(axes, " / ".join(dict.fromkeys(names)), kind.ylabel)
     axes_list[-1].set_xlabel(_x_label(mode))
+    _name_sections(axes_list[0], _section_spans(runs[0][1][pairs[0][0]], mode, track))
     heading = kind.title if not comparing else f"{kind.title}: {runs[0][0]} vs {runs[1][0]}"
-    figure.suptitle(heading)
+    _title(figure, heading)
+    _figure_legend(figure, _run_handles(kind, runs) if comparing else None)
     return figure
 
 
@@ -357,12 +492,13 @@ def _track_bank_figure(
                 break
     if not drawn:
         return None
-    boundaries = _boundaries(
-        first_frame if first_frame is not None else pd.DataFrame(), mode, track
-    )
-    _draw_boundaries(axes, boundaries)
-    _finish(axes, "Track bank angle", "φ_t (deg)")
+    frame = first_frame if first_frame is not None else pd.DataFrame()
+    _draw_boundaries(axes, _boundaries(frame, mode, track))
+    _finish(axes, "", "φ_t (deg)")
     axes.set_xlabel(_x_label(mode))
+    _name_sections(axes, _section_spans(frame, mode, track))
+    _title(figure, "Track bank angle")
+    _figure_legend(figure)
     return figure
 
 
@@ -434,6 +570,7 @@ def _section_peaks_figure(
         ("phi_abs_max_rad", "peak |φ| (deg)", _DEG),
         ("centrifugal_force_max_N", "peak m ṡ²/R (N)", 1.0),
         ("angle_of_attack_abs_max_rad", "peak |angle of attack| (deg)", _DEG),
+        ("velocity_angle_abs_max_rad", "peak |velocity angle| (deg)", _DEG),
         ("lateral_offset_abs_max_m", "peak |y_t| (mm)", 1e3),
     )
     tables = []
@@ -470,7 +607,8 @@ def _section_peaks_figure(
         _finish(axes, ylabel, ylabel.rpartition(" ")[2])
     axes_list[-1].set_xticks(positions, sections)
     axes_list[-1].set_xlabel("track section")
-    figure.suptitle(f"Per-section peaks: {runs[0][0]} vs {runs[1][0]}")
+    _title(figure, f"Per-section peaks: {runs[0][0]} vs {runs[1][0]}")
+    _figure_legend(figure)
     return figure
 
 

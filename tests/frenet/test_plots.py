@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from inspection_data import seed_results
 
+from frenet.analysis import Results
 from frenet.errors import UsageError
 from frenet.plots import (
     COMPARE_KINDS,
@@ -95,9 +96,10 @@ def test_every_kind_with_track_columns_draws_the_data(run_a: Any, track: Any) ->
     )
     gravity = lines_by_gid(built["gravity_component"])
     assert {"front:gravity_motion_plane_N", "front:track_gravity_N"} <= set(gravity)
-    aoa = lines_by_gid(built["angle_of_attack"])["rear:angle_of_attack_rad"]
+    # Without an orientation the angle of attack is NaN: the velocity's angle is drawn.
+    aoa = lines_by_gid(built["angle_of_attack"])["rear:velocity_angle_rad"]
     np.testing.assert_allclose(
-        aoa.get_ydata(), np.degrees(run_a.frames["rear"]["angle_of_attack_rad"])
+        aoa.get_ydata(), np.degrees(run_a.frames["rear"]["velocity_angle_rad"])
     )
     lateral = lines_by_gid(built["lateral_deviation"])["front:lateral_offset_m"]
     np.testing.assert_allclose(lateral.get_ydata(), 1e3 * front["lateral_offset_m"])
@@ -128,7 +130,7 @@ def test_without_track_boundaries_come_from_the_section_column(run_a: Any) -> No
     t = front["time_s"].to_numpy()
     expected = 0.5 * (t[change] + t[change + 1])
     assert boundaries(built["angle_of_attack"].axes[0]) == pytest.approx(list(expected))
-    line = lines_by_gid(built["angle_of_attack"])["front:angle_of_attack_rad"]
+    line = lines_by_gid(built["angle_of_attack"])["front:velocity_angle_rad"]
     np.testing.assert_array_equal(line.get_xdata(), t)
 
 
@@ -164,12 +166,12 @@ def test_compare_overlays_both_runs(run_a: Any, run_b: Any, track: Any) -> None:
     assert list(built) == [kind for kind in COMPARE_KINDS if kind != "flange_forces"]
     lines = lines_by_gid(built["angle_of_attack"])
     for run, results in (("three-piece", run_a), ("Y25", run_b)):
-        line = lines[f"{run}:front:angle_of_attack_rad"]
+        line = lines[f"{run}:front:velocity_angle_rad"]
         frame = results.frames["front"]
         np.testing.assert_array_equal(line.get_xdata(), frame["s_track_m"])
-        np.testing.assert_allclose(line.get_ydata(), np.degrees(frame["angle_of_attack_rad"]))
+        np.testing.assert_allclose(line.get_ydata(), np.degrees(frame["velocity_angle_rad"]))
     colours = {
-        lines[f"{run}:front:angle_of_attack_rad"].get_color() for run in ("three-piece", "Y25")
+        lines[f"{run}:front:velocity_angle_rad"].get_color() for run in ("three-piece", "Y25")
     }
     assert len(colours) == 2
 
@@ -180,9 +182,9 @@ def test_compare_overlays_both_runs(run_a: Any, run_b: Any, track: Any) -> None:
         for patch in axes.patches:
             bars[patch.get_gid()].append(patch.get_height())
     table = section_table(run_a.frames)
-    expected = np.degrees(table.groupby("section")["angle_of_attack_abs_max_rad"].max())
+    expected = np.degrees(table.groupby("section")["velocity_angle_abs_max_rad"].max())
     np.testing.assert_allclose(
-        bars["three-piece:angle_of_attack_abs_max_rad"], expected.to_numpy(), rtol=1e-12
+        bars["three-piece:velocity_angle_abs_max_rad"], expected.to_numpy(), rtol=1e-12
     )
     assert [t.get_text() for t in peaks.axes[-1].get_xticklabels()] == list(track.section_labels)
 
@@ -207,3 +209,68 @@ def test_write_compare_plots(tmp_path: Path) -> None:
     ]
     assert all(path.name.startswith("compare_") for path in written)
     assert all(path.read_bytes()[:8] == PNG_SIGNATURE for path in written)
+
+
+def test_one_title_one_legend_and_named_sections(run_a: Any, track: Any) -> None:
+    built = figures(run_a, track=track)
+    figure = built["frenet_bank_angle"]
+    assert figure.get_suptitle() == "Frenet bank angle"
+    assert [axes.get_title(loc="left") for axes in figure.axes[:2]] == ["front", "rear"]
+    assert len(figure.legends) == 1
+    assert all(axes.get_legend() is None for axes in figure.axes)
+    names = [t.get_text() for t in figure.axes[0].texts if t.get_gid() == "section_name"]
+    assert names == list(track.section_labels)
+    assert not [t for t in figure.axes[1].texts if t.get_gid() == "section_name"]
+
+
+def test_frenet_kinds_hide_flagged_samples_and_open_on_a_robust_range(run_a: Any) -> None:
+    front = run_a.frames["front"]
+    flags = np.zeros(len(front), dtype=np.int64)
+    flags[100:110] = 2  # φ undefined
+    flags[150] = 32  # a bit the toolkit may add later: not trusted
+    phi = front["phi_rad"].to_numpy().copy()
+    phi[100:110] = np.radians(90.0)
+    phi[300] = np.radians(-90.0)  # an unflagged spike
+    frames = {"front": front.assign(flags=flags, phi_rad=phi)}
+    changed = Results(frames=frames, summary=run_a.summary, metadata=run_a.metadata, bodies={})
+    built = figures(changed)
+    axes = built["frenet_bank_angle"].axes[0]
+    line = lines_by_gid(built["frenet_bank_angle"])["front:phi_rad"]
+    drawn = np.asarray(line.get_ydata(), dtype=float)
+    hidden = flags != 0
+    assert np.isnan(drawn[hidden]).all()
+    np.testing.assert_allclose(drawn[~hidden], np.degrees(phi[~hidden]))
+    low, high = axes.get_ylim()
+    assert low > -90.0
+    assert high < 10.0
+    beyond = [t.get_text() for t in axes.texts if t.get_gid() == "beyond_the_axis"]
+    assert len(beyond) == 1
+    assert "samples beyond the axis (-90 … " in beyond[0]  # the spike, said
+    # Track-relative kinds show every value.
+    lateral = built["lateral_deviation"].axes[0]
+    assert not [t for t in lateral.texts if t.get_gid() == "beyond_the_axis"]
+
+
+def test_compare_figures_fit_their_legend(run_a: Any, run_b: Any, track: Any) -> None:
+    import warnings
+
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    labels = ("three-piece bogie at 17.4 m per s", "Y25 bogie at 17.4 m per s")
+    built = compare_figures(run_a, run_b, labels=labels, track=track)
+    for kind, figure in built.items():
+        canvas = FigureCanvasAgg(figure)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # e.g. "constrained_layout not applied"
+            canvas.draw()
+        renderer = canvas.get_renderer()
+        width = figure.bbox.width
+        (legend,) = figure.legends
+        box = legend.get_window_extent(renderer)
+        assert box.x0 >= 0, kind
+        assert box.x1 <= width, kind
+        texts = [t.get_text() for t in legend.get_texts()]
+        assert kind == "track_bank_angle" or labels[0] in texts, kind  # bank: from the track
+        for axes in figure.axes:
+            span = axes.get_position()
+            assert span.width > 0.8, kind  # the panels use the figure's width
