@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import base64
+import dataclasses
 import io
+import re
 from html.parser import HTMLParser
 from pathlib import Path
 from typing import Any
@@ -16,6 +18,7 @@ from rich.console import Console
 from frenet.errors import UsageError
 from frenet.progress import progress_bar, progress_enabled
 from frenet.report import render_report, write_report
+from frenet.summaries import section_table
 from frenet.track import get_track
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -71,12 +74,21 @@ def parse(text: str) -> Page:
 
 @pytest.fixture(scope="module")
 def results() -> Any:
-    return seed_results(("front", "rear"), flange=True, duration_s=16.0, rate_hz=40.0)
+    # The track tables (hunting, flange time) of the run, with the flange force columns.
+    plain = seed_results(("front", "rear"), duration_s=16.0, rate_hz=40.0)
+    flanged = seed_results(("front", "rear"), flange=True, duration_s=16.0, rate_hz=40.0)
+    return dataclasses.replace(plain, frames=flanged.frames)
 
 
 @pytest.fixture(scope="module")
 def track() -> Any:
     return get_track("seed-300m")
+
+
+def cell_of(table: list[list[str]], row: int, header: str) -> str:
+    """The cell of a parsed table under the column whose header starts with ``header``."""
+    (index,) = [i for i, name in enumerate(table[0]) if name.startswith(header)]
+    return table[row][index]
 
 
 def test_report_is_self_contained_with_tables_and_images(
@@ -95,21 +107,43 @@ def test_report_is_self_contained_with_tables_and_images(
     assert "http://" not in text
     assert "https://" not in text
 
-    # Tables: the summary and one per-section table per body.
-    assert page.captions == ["Per-body summary", "front: per section", "rear: per section"]
+    # Tables: the summary, the flags, one per-section table per body, hunting and flange.
+    assert page.captions == [
+        "Per body",
+        "Flagged samples (φ and gravity not drawn there)",
+        "front",
+        "rear",
+        "Hunting",
+        "Flange contact time",
+    ]
     summary = page.tables[0]
-    header = summary[0]
-    assert "phi_max_deg" in header
-    assert "phi_max_rad" not in header
-    row = dict(zip(header, summary[1], strict=True))
-    assert row["body"] == "front"
-    expected = np.degrees(results.summary.set_index("body").loc["front", "phi_max_rad"])
-    assert float(row["phi_max_deg"]) == pytest.approx(expected, rel=1e-4)
-    sections = page.tables[1]
-    assert [r[0] for r in sections[1:]] == list(track.section_labels)
-    assert "angle_of_attack_abs_max_deg" in sections[0]
+    # Human headers with their units under them, not code identifiers.
+    assert summary[0][:4] == ["Body", "Samples", "Durations", "Distancem"]
+    assert not [name for name in summary[0] if "_" in name and "F_c" not in name]
+    row = results.summary.set_index("body").loc["front"]
+    low, high = np.degrees(row["phi_p05_rad"]), np.degrees(row["phi_p95_rad"])
+    assert cell_of(summary, 1, "φ p05 … p95") == f"{low:.2f} … {high:.2f}".replace("-", "−")
+    assert cell_of(summary, 1, "Body") == "front"
+    # Numbers have the column's digits, never an exponent.
+    cells = [cell for table in page.tables for row in table[1:] for cell in row]
+    assert not [cell for cell in cells if re.search(r"\de[-+]?\d", cell)]
 
-    # Figures: embedded PNGs that decode.
+    sections = page.tables[2]
+    assert [r[0] for r in sections[1:]] == list(track.section_labels)
+    expected = section_table(results.frames).query("body == 'front'")
+    offsets = [cell_of(sections, i + 1, "|y_t| max") for i in range(len(expected))]
+    assert offsets == [f"{1e3 * v:.1f}" for v in expected["lateral_offset_abs_max_m"]]  # mm
+    assert "deg" in next(name for name in sections[0] if name.startswith("|β| max"))
+    assert "Flange time" in " ".join(sections[0])
+    hunting = page.tables[4]
+    assert hunting[0][2] == "Wavelengthm"
+    assert len(hunting) - 1 == len(results.tables["hunting"])
+    flange = page.tables[5]
+    assert (
+        cell_of(flange, 1, "Threshold") == f"{1e3 * results.tables['flange']['threshold_m'][0]:.1f}"
+    )
+
+    # Figures: embedded PNGs that decode, with no caption repeating their title.
     images = [attrs for tag, attrs in page.tags if tag == "img"]
     assert len(images) == 8
     for attrs in images:
@@ -117,19 +151,35 @@ def test_report_is_self_contained_with_tables_and_images(
         assert source.startswith("data:image/png;base64,")
         data = base64.b64decode(source.split(",", 1)[1], validate=True)
         assert data[:8] == PNG_SIGNATURE
+    assert "figcaption" not in [tag for tag, _ in page.tags]
     assert "Figures" in page.headings
     assert not list(tmp_path.glob(".*"))
+
+    # The full tables as CSV downloads; the choices made as a list.
+    links = {attrs["download"]: attrs["href"] for tag, attrs in page.tags if tag == "a"}
+    assert set(links) >= {"summary.csv", "sections.csv", "hunting.csv", "flange.csv"}
+    csv = base64.b64decode((links["summary.csv"] or "").split(",", 1)[1]).decode("utf-8")
+    assert csv.splitlines()[0].split(",") == list(results.summary.columns)
+    assert len(csv.splitlines()) == 1 + len(results.summary)
+    metadata = base64.b64decode((links["metadata.json"] or "").split(",", 1)[1])
+    assert "differentiation" in metadata.decode("utf-8")
+    assert "Choices made" in page.headings
+    assert "<li><b>front</b>: finite" in text
+    # Printable on A4.
+    assert "@page { size: A4" in text
 
 
 def test_report_without_track_columns_or_figures() -> None:
     plain = seed_results(("solo",), track=False, mass=None, duration_s=3.0)
     page = parse(render_report(plain, include_figures=False, title="Plain <run>"))
-    assert page.captions == ["Per-body summary"]
-    assert "Per-section tables" not in page.headings
+    assert page.captions == ["Per body", "Flagged samples (φ and gravity not drawn there)"]
+    assert "Per section" not in page.headings
+    assert "Hunting on tangents" not in page.headings
     assert page.headings[0] == "Plain <run>"  # escaped, shown as text
     assert not [tag for tag, _ in page.tags if tag == "img"]
-    cells = [cell for row in page.tables[0][1:] for cell in row]
-    assert "—" in cells  # NaN shown as a dash (no mass: no forces)
+    # No mass: no forces; columns without a value are left out.
+    assert not [name for name in page.tables[0][0] if name.startswith(("F_c", "Gravity"))]
+    assert page.tables[0][0][:2] == ["Body", "Samples"]
 
 
 def test_report_into_missing_directory(tmp_path: Path, results: Any) -> None:
