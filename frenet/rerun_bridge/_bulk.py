@@ -45,6 +45,7 @@ from frenet.rerun_bridge._layout import (
     _body_colour,
     _body_colour_name,
     _entity_part,
+    contact_columns,
     envelope_indices,
     results_blueprint,
     stride_for,
@@ -218,6 +219,27 @@ def _timelines(
         np.round(distance).astype(np.int64),
         np.round(scene).astype(np.int64),
     )
+
+
+def _with_contact_channels(results: Results, body: str, frame: pd.DataFrame) -> pd.DataFrame:
+    """The frame with the per-wheel contact channels a simulator recorded, where it lacks them.
+
+    A simulated wheelset carries them in ``trajectory.metadata["channels"]``, one value per
+    sample; channels of another length are left out.
+    """
+    analysis = (getattr(results, "bodies", {}) or {}).get(body)
+    metadata = getattr(getattr(analysis, "trajectory", None), "metadata", None) or {}
+    channels = metadata.get("channels") if isinstance(metadata, Mapping) else None
+    if not isinstance(channels, Mapping):
+        return frame
+    extra = {
+        name: np.asarray(channels[name], dtype=np.float64)
+        for name in contact_columns()
+        if name not in frame.columns
+        and name in channels
+        and np.shape(channels[name]) == (len(frame),)
+    }
+    return frame.assign(**extra) if extra else frame
 
 
 def _nan_to_zero(vectors: FloatArray) -> FloatArray:
@@ -608,7 +630,9 @@ def log_results(
 
     Args:
         results: Output of :func:`frenet.analyze`; columns that are absent (track-relative,
-            forces without mass, flange forces) are skipped.
+            forces without mass, contact forces) are skipped. The per-wheel contact
+            channels of simulated wheelsets (flange force, tread normal force, Y/Q) are
+            read from their trajectories' metadata.
         recording: A ``rerun.RecordingStream`` (with its sink already set).
         track: The track to draw (centreline per section and rails), or None.
         options: Scales, ceilings and decimation caps.
@@ -639,6 +663,7 @@ def log_results(
         for index, (body, frame) in enumerate(results.frames.items()):
             if "time_s" not in frame.columns:
                 raise DataError(f"results of body {body!r} lack the time_s column")
+            frame = _with_contact_channels(results, body, frame)
             if leader is None:
                 seconds = np.asarray(frame["time_s"], dtype=np.float64) + offsets[body]
                 leader = (seconds, _distance_m(frame))

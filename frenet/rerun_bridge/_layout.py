@@ -226,6 +226,19 @@ _BLUE, _RED, _GREEN, _ORANGE, _GREY = (
 )
 
 
+#: Per-wheel contact quantities of the contact plots (columns ``{quantity}_{side}{unit}``).
+CONTACT_QUANTITIES = ("flange_force", "normal_force", "derailment_quotient")
+
+
+def contact_columns() -> tuple[str, ...]:
+    """The result columns the contact plots read, e.g. ``flange_force_left_N``."""
+    return tuple(
+        f"{quantity}_{side}{_unit(quantity)}"
+        for quantity in CONTACT_QUANTITIES
+        for side in ("left", "right")
+    )
+
+
 def _sides(quantity: str, scale: float = 1.0) -> tuple[SeriesSpec, ...]:
     return (
         SeriesSpec(
@@ -366,7 +379,7 @@ SERIES_PLOTS: tuple[SeriesPlot, ...] = (
     ),
     SeriesPlot("flange_force_N", "Flange force Y_f", "N", _sides("flange_force"), contact=True),
     SeriesPlot(
-        "wheel_load_N", "Wheel load Q (tread normal)", "N", _sides("normal_force"), contact=True
+        "wheel_load_N", "Wheel load Q, tread normal", "N", _sides("normal_force"), contact=True
     ),
     SeriesPlot("y_over_q", "Y/Q", "1", _sides("derailment_quotient"), contact=True),
 )

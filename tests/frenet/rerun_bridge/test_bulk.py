@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import socket
 from pathlib import Path
@@ -445,3 +446,34 @@ def test_stream_and_live_to_a_local_grpc_server(results: Any) -> None:
         stream_results(results, connect="not-a-url", progress=False)
     with pytest.raises(UsageError, match="either"):
         stream_results(results, progress=False)
+
+
+def test_contact_channels_of_a_simulated_wheelset_are_plotted(tmp_path: Path) -> None:
+    plain = seed_results(("wheelset_front", "bolster"), duration_s=4.0)
+    count = len(plain.frames["wheelset_front"])
+    flange = np.linspace(0.0, 8500.0, count)
+    channels = {
+        "flange_force_right_N": flange,
+        "normal_force_right_N": np.full(count, 60e3),
+        "derailment_quotient_right": flange / 60e3,
+        "flange_force_left_N": np.zeros(count + 1),  # another length: left out
+    }
+    front = plain.bodies["wheelset_front"]
+    trajectory = dataclasses.replace(front.trajectory, metadata={"channels": channels})
+    bodies = {**plain.bodies, "wheelset_front": dataclasses.replace(front, trajectory=trajectory)}
+    results = dataclasses.replace(plain, bodies=bodies)
+    path = tmp_path / "contact.rrd"
+    save_rrd(results, path, progress=False)
+    chunks = read_chunks(path)
+    np.testing.assert_allclose(
+        scalars(chunks["/series/wheelset_front/flange_force_N/right"]), flange
+    )
+    quotient = scalars(chunks["/series/wheelset_front/y_over_q/right"])
+    np.testing.assert_allclose(quotient, flange / 60e3)
+    assert "/series/wheelset_front/flange_force_N/left" not in chunks
+    assert not any(key.startswith("/series/bolster/flange_force_N") for key in chunks)
+    # The contact plots are in the wheel contact tab, not in the body's tab.
+    found = views(read_blueprint(path))
+    contact = {view["name"] for view in found if view["origin"] == "/series"}
+    assert {"Flange force Y_f (N)", "Wheel load Q, tread normal (N)", "Y/Q (1)"} <= contact
+    assert not [view for view in found if view["origin"].endswith("/flange_force_N")]
