@@ -251,6 +251,9 @@ class BodyAnalysis:
         radius_stats = _robust(radius, where, largest=False, prefix="radius", unit="m")
         radius_stats.pop("radius_rms_m")
         phi = geo.phi[np.isfinite(geo.phi)]
+        phi_p05, phi_median, phi_p95 = (
+            np.percentile(phi, [5, 50, 95], overwrite_input=True) if phi.size else (math.nan,) * 3
+        )
         return {
             "body": traj.name,
             "samples": len(traj),
@@ -261,9 +264,9 @@ class BodyAnalysis:
             "speed_max_mps": _nan_reduce(np.max, speed),
             **radius_stats,
             **_robust(frc.centrifugal_magnitude, where, prefix="centrifugal_force", unit="N"),
-            "phi_median_rad": _nan_reduce(np.median, phi),
-            "phi_p05_rad": float(np.percentile(phi, 5)) if phi.size else math.nan,
-            "phi_p95_rad": float(np.percentile(phi, 95)) if phi.size else math.nan,
+            "phi_median_rad": float(phi_median),
+            "phi_p05_rad": float(phi_p05),
+            "phi_p95_rad": float(phi_p95),
             "phi_min_rad": _nan_reduce(np.min, geo.phi),
             "phi_max_rad": _nan_reduce(np.max, geo.phi),
             **_robust(
@@ -325,10 +328,12 @@ def _robust(
     peak = float(values[index])
     near = kept >= 0.5 * peak if largest else kept <= 2.0 * peak
     support = np.count_nonzero(near)
+    rms = float(np.sqrt(np.mean(kept * kept)))
+    median, percentile_value = np.percentile(kept, [50, 95 if largest else 5], overwrite_input=True)
     row = {
-        names[0]: float(np.median(kept)),
-        names[1]: float(np.percentile(kept, 95 if largest else 5)),
-        names[2]: float(np.sqrt(np.mean(kept * kept))),
+        names[0]: float(median),
+        names[1]: float(percentile_value),
+        names[2]: rms,
         names[3]: peak,
         f"{stem}_time_s": float(where.time_s[index]),
         f"{stem}_s_m": float(where.s_m[index]),
@@ -473,8 +478,11 @@ def noise_floors(options: AnalysisOptions, derivatives: Derivatives) -> dict[str
     }
 
 
-def _end_gains(derivatives: Derivatives) -> FloatArray | None:
-    """Noise gain of the smoothing near the record's ends, (3, N) for v, a, j; None if flat.
+def _end_gains(derivatives: Derivatives) -> tuple[FloatArray, FloatArray] | None:
+    """Noise gain of the smoothing near the record's ends; None where there is none.
+
+    Returns the gains of v, a and j over the first and over the last samples, each
+    (3, M) with M at most half the samples, or None (recorded derivatives, no noise).
 
     A smoother sees data on one side only near an end, so the noise it leaves there is
     larger than in the interior (up to ≈ 8 times in the acceleration for the spline and
@@ -514,7 +522,7 @@ def _end_gains(derivatives: Derivatives) -> FloatArray | None:
         return None
     length = min(count, max(math.ceil(3.0 * scale_s / step) + 1, 64))
     reach = min(math.ceil(1.5 * scale_s / step), length // 2)
-    gains = np.ones((3, count))
+    ends: list[FloatArray] = []
     rng = np.random.default_rng(_END_SEED)
     for segment, forward in ((slice(0, length), True), (slice(count - length, count), False)):
         times = t[segment]
@@ -529,13 +537,8 @@ def _end_gains(derivatives: Derivatives) -> FloatArray | None:
         # A short running mean steadies the probe estimate.
         padded = np.pad(ratio, ((0, 0), (2, 2)), mode="edge")
         smooth = np.maximum(sum(padded[:, k : k + length] for k in range(5)) / 5.0, 1.0)
-        if forward:
-            gains[:, :reach] = np.maximum(gains[:, :reach], smooth[:, :reach])
-        else:
-            gains[:, count - reach :] = np.maximum(
-                gains[:, count - reach :], smooth[:, length - reach :]
-            )
-    return gains
+        ends.append(smooth[:, :reach] if forward else smooth[:, length - reach :])
+    return ends[0], ends[1]
 
 
 def sample_noise(derivatives: Derivatives) -> SampleNoise:
@@ -561,11 +564,17 @@ def sample_noise(derivatives: Derivatives) -> SampleNoise:
             derivatives.jerk_noise_mps3,
         ]
     )
-    gains = _end_gains(derivatives)
     count = len(derivatives.t)
-    values = interior[:, None] * (np.ones((3, count)) if gains is None else gains)
+    values = [np.full(count, value) for value in interior]
+    gains = _end_gains(derivatives)
     if gains is not None:
-        values[1:, gains[1] > EXTRAPOLATION_GAIN] = np.inf
+        reach = gains[0].shape[1]
+        for where, gain in ((slice(0, reach), gains[0]), (slice(count - reach, count), gains[1])):
+            extrapolated = gain[1] > EXTRAPOLATION_GAIN
+            for row, array in enumerate(values):
+                array[where] *= gain[row]
+                if row:
+                    array[where][extrapolated] = np.inf
     return SampleNoise(values[0], values[1], values[2])
 
 
