@@ -3,8 +3,10 @@
 Three wheelsets one wheelbase apart hunt (Y = 3 mm, wavelength 16.45 m) through a 582 m left
 curve at 17.4 m/s, sampled at 1 kHz; the Frenet columns come from the toolkit's geometry
 and forces on exact derivatives, the track columns (chainage, offsets, bank, track forces,
-angle of attack, flange forces) from closed forms, so every series of the recording is
-present. Building the results is not timed; ``save_rrd`` (logging, flush, atomic move) is.
+angle of attack, velocity angle) and the per-wheel contact channels (flange force, tread
+normal force, Y/Q) from closed forms, so every series of the recording, and every tab of its
+layout, is present. Building the results is not timed; ``save_rrd`` (logging, ranges,
+blueprint, flush, atomic move) is.
 
 Reported: wall time, file size, rows per entity kind, and what was decimated. ``--full``
 also times a recording with every sample of every series (no envelope) for comparison.
@@ -85,6 +87,10 @@ def body_frame(samples: int, lag_m: float, phase: float) -> pd.DataFrame:
         noise_std_m=0.0,
     )
     bank = np.full(samples, np.arctan(CANT / GAUGE))
+    flange_left = np.maximum(0.0, 4e6 * (y[0] - 0.002))
+    flange_right = np.maximum(0.0, 4e6 * (-y[0] - 0.002))
+    load_left = np.full(samples, 0.5 * MASS * GRAVITY) + 2e6 * y[0]
+    load_right = np.full(samples, 0.5 * MASS * GRAVITY) - 2e6 * y[0]
     frenet_columns = BodyAnalysis(body, exact, geo, frc).to_frame()
     track_columns = {
         "s_track_m": SPEED * t - lag_m,
@@ -95,12 +101,17 @@ def body_frame(samples: int, lag_m: float, phase: float) -> pd.DataFrame:
         "track_bank_rad": bank,
         "forward_speed_mps": np.full(samples, SPEED),
         "angle_of_attack_rad": np.arctan2(y[1], SPEED),
+        "velocity_angle_rad": np.arctan2(y[1], SPEED),
         "track_centrifugal_force_N": np.full(samples, MASS * SPEED**2 / RADIUS),
         "track_gravity_N": MASS * GRAVITY * np.sin(bank),
         "track_balance_speed_mps": np.sqrt(GRAVITY * RADIUS * np.tan(bank)),
         "balance_speed_frenet_mps": frc.balance_speed_path,
-        "flange_force_left_N": np.maximum(0.0, 4e6 * (y[0] - 0.002)),
-        "flange_force_right_N": np.maximum(0.0, 4e6 * (-y[0] - 0.002)),
+        "flange_force_left_N": flange_left,
+        "flange_force_right_N": flange_right,
+        "normal_force_left_N": load_left,
+        "normal_force_right_N": load_right,
+        "derailment_quotient_left": flange_left / load_left,
+        "derailment_quotient_right": flange_right / load_right,
     }
     return frenet_columns.assign(**track_columns)
 

@@ -73,6 +73,7 @@ def views(blueprint: dict[str, dict[str, Any]]) -> list[dict[str, Any]]:
                 "origin": fields["ViewBlueprint:space_origin"][0],
                 "contents": blueprint.get(f"{path}/ViewContents", {}).get("ViewContents:query"),
                 "range": part("ScalarAxis", "ScalarAxis:range"),
+                "legend": _corner(part("PlotLegend", "PlotLegend:corner")),
                 "eye": {
                     name.partition(":")[2]: value
                     for name, value in blueprint.get(f"{path}/EyeControls3D", {}).items()
@@ -81,3 +82,10 @@ def views(blueprint: dict[str, dict[str, Any]]) -> list[dict[str, Any]]:
             }
         )
     return found
+
+
+def _corner(value: Any) -> str | None:
+    """A legend corner's name from its stored number."""
+    from rerun.blueprint.components import Corner2D
+
+    return None if value is None else Corner2D(value).name

@@ -62,6 +62,8 @@ FOLLOW_BACK_M, FOLLOW_LEFT_M, FOLLOW_UP_M = 6.0, 3.5, 3.0
 #: Heights in m above the body of the outward centrifugal, gravity and sum arrows: clear of
 #: the frame's n_s, along which all three lie.
 FORCE_HEIGHTS_M = (0.5, 0.5, 0.8)
+#: Samples per series kept to place the legends.
+PREVIEW_SAMPLES = 2_000
 #: Width over height the overview is laid out for, and its vertical field of view.
 OVERVIEW_ASPECT, OVERVIEW_FOV_RAD = 3.0, math.radians(55.0)
 
@@ -104,6 +106,8 @@ class RerunSummary:
         options: The options used.
         ranges: Per series entity path, the y range its views open on.
         cameras: Where the 3D views open, or None without positions.
+        previews: Per series entity path, (distance in m, value) on at most
+            :data:`PREVIEW_SAMPLES` evenly spaced samples, for placing the legends.
     """
 
     entity_paths: tuple[str, ...]
@@ -111,6 +115,7 @@ class RerunSummary:
     options: RerunOptions
     ranges: Mapping[str, Range] = field(default_factory=dict)
     cameras: Cameras | None = None
+    previews: Mapping[str, tuple[FloatArray, FloatArray]] = field(default_factory=dict)
 
 
 # --- helpers -----------------------------------------------------------------------------
@@ -483,12 +488,12 @@ def _log_series(
     frame: pd.DataFrame,
     timelines: _Timelines,
     options: RerunOptions,
-) -> tuple[dict[str, int], dict[str, Range], int]:
+) -> tuple[dict[str, int], dict[str, Range], dict[str, tuple[FloatArray, FloatArray]], int]:
     """Log the time series of a body.
 
     Returns:
-        Rows per series entity path, the y range per path, and the number of samples
-        whose motion-plane quantities are hidden.
+        Rows per series entity path, the y range and the preview (distance, value) per
+        path, and the number of samples whose motion-plane quantities are hidden.
     """
     import rerun as rr
 
@@ -497,6 +502,9 @@ def _log_series(
     part = _entity_part(body)
     logged: dict[str, int] = {}
     ranges: dict[str, Range] = {}
+    previews: dict[str, tuple[FloatArray, FloatArray]] = {}
+    thin = slice(None, None, stride_for(len(frame), PREVIEW_SAMPLES))
+    distance = timelines.distance_m[thin].astype(np.float64)
     for plot in SERIES_PLOTS:
         ceiling = None if plot.ceiling is None else float(getattr(options, plot.ceiling))
         for spec in plot.series:
@@ -526,6 +534,7 @@ def _log_series(
             extent = robust_range([values])
             if extent is not None:
                 ranges[f"/{path}"] = extent
+            previews[f"/{path}"] = (distance, values[thin])
     hidden = hides[PLANE_FLAGS]
     phi = f"/series/{part}/{FLAGGED_PLOT}/phi"
     if phi in logged and hidden.any():
@@ -545,7 +554,7 @@ def _log_series(
             indexes=timelines.columns(rows),
             columns=rr.Scalars.columns(scalars=np.zeros(len(rows))),
         )
-    return logged, ranges, int(np.count_nonzero(hidden))
+    return logged, ranges, previews, int(np.count_nonzero(hidden))
 
 
 def _info_text(summary: RerunSummary, bodies: list[str], has_track: bool) -> str:
@@ -569,8 +578,9 @@ def _info_text(summary: RerunSummary, bodies: list[str], has_track: bool) -> str
         "the time panel. On `distance_m` each plot uses its body's own distance, the 3D "
         f"views the distance of {bodies[0] if bodies else 'the first body'} at the same "
         "instant, so the bodies keep their places.",
-        "- **Tabs**: bodies compared (one colour per body), wheel contact (per wheel, with "
-        "the simulator's contact channels), then one tab per body.",
+        "- **Tabs**: the wheelsets compared and the other bodies compared (one colour per "
+        "body), wheel contact (per wheel, with the simulator's contact channels), then one "
+        "tab per body.",
         "",
         "## Colours",
         "",
@@ -658,6 +668,7 @@ def log_results(
         paths += ["/world/track/centreline", "/world/track/rails"]
     decimation: dict[str, BodyDecimation] = {}
     ranges: dict[str, Range] = {}
+    previews: dict[str, tuple[FloatArray, FloatArray]] = {}
     leader: tuple[FloatArray, FloatArray] | None = None
     with progress_bar("Rerun", total=len(results.frames), enabled=progress) as advance:
         for index, (body, frame) in enumerate(results.frames.items()):
@@ -671,7 +682,10 @@ def log_results(
             scene_paths, strides, strip = _log_scene(
                 recording, body, index, frame, timelines, options
             )
-            rows, body_ranges, hidden = _log_series(recording, body, frame, timelines, options)
+            rows, body_ranges, body_previews, hidden = _log_series(
+                recording, body, frame, timelines, options
+            )
+            previews.update(body_previews)
             points.append(strip)
             paths += scene_paths + list(rows)
             ranges.update(body_ranges)
@@ -692,7 +706,7 @@ def log_results(
         if len(every):
             first = results.frames[bodies[0]]
             cameras = _cameras(bodies[0], first, every.min(axis=0), every.max(axis=0))
-    summary = RerunSummary(tuple([*paths, "/info"]), decimation, options, ranges, cameras)
+    summary = RerunSummary(tuple([*paths, "/info"]), decimation, options, ranges, cameras, previews)
     recording.log(
         "info",
         rr.TextDocument(
@@ -720,7 +734,14 @@ def log_results(
     )
     series_paths = [path for d in decimation.values() for path in d.series_rows]
     recording.send_blueprint(
-        results_blueprint(series_paths, bodies, ranges=ranges, cameras=cameras, options=options)
+        results_blueprint(
+            series_paths,
+            bodies,
+            ranges=ranges,
+            cameras=cameras,
+            options=options,
+            previews=previews,
+        )
     )
     return summary
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import pandas as pd
@@ -572,44 +572,126 @@ def _scene_views(bodies: Sequence[str], cameras: Cameras | None) -> tuple[Any, A
     return follow, overview
 
 
+def compare_groups(bodies: Sequence[str]) -> list[tuple[str, list[str]]]:
+    """The bodies compared in a tab each: the wheelsets, and the other bodies.
+
+    Wheelsets are the bodies with "wheelset" in their name (the simulator's naming); a
+    group needs two bodies. Without wheelsets all bodies form one group.
+
+    Returns:
+        (tab name, bodies) per group, in body order.
+    """
+    wheelsets = [body for body in bodies if "wheelset" in body.lower()]
+    others = [body for body in bodies if body not in wheelsets]
+    if not wheelsets:
+        return [("Bodies compared", others)] if len(others) > 1 else []
+    groups = [("Wheelsets compared", wheelsets)] if len(wheelsets) > 1 else []
+    return groups + ([("Other bodies compared", others)] if len(others) > 1 else [])
+
+
+Corner = Literal["LeftTop", "RightTop", "LeftBottom", "RightBottom"]
+#: Legend corners in order of preference when several are as empty.
+CORNERS: tuple[Corner, ...] = ("LeftTop", "RightTop", "LeftBottom", "RightBottom")
+#: Share of a plot's width and height a legend is taken to cover.
+LEGEND_WIDTH, LEGEND_HEIGHT = 0.4, 0.3
+
+
+def legend_corner(samples: Sequence[tuple[ArrayLike, ArrayLike]], y_range: Range | None) -> Corner:
+    """The corner of a plot where its legend hides the fewest samples.
+
+    Args:
+        samples: (x, y) of each series of the plot, thinned; (M,) each.
+        y_range: The plot's y range (None: that of the samples).
+
+    Returns:
+        One of :data:`CORNERS`.
+    """
+    pairs = [(np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)) for x, y in samples]
+    if not pairs:
+        return CORNERS[0]
+    x = np.concatenate([pair[0] for pair in pairs])
+    y = np.concatenate([pair[1] for pair in pairs])
+    keep = np.isfinite(x) & np.isfinite(y)
+    x, y = x[keep], y[keep]
+    if x.size == 0:
+        return CORNERS[0]
+    low, high = y_range if y_range is not None else (float(y.min()), float(y.max()))
+    u = (x - x.min()) / max(float(x.max() - x.min()), 1e-300)
+    v = (y - low) / max(high - low, 1e-300)
+    left, right = u < LEGEND_WIDTH, u > 1.0 - LEGEND_WIDTH
+    top = (v > 1.0 - LEGEND_HEIGHT) & (v <= 1.0)
+    bottom = (v < LEGEND_HEIGHT) & (v >= 0.0)
+    hidden = [
+        int(np.count_nonzero(side & level))
+        for side, level in ((left, top), (right, top), (left, bottom), (right, bottom))
+    ]
+    return CORNERS[int(np.argmin(hidden))]
+
+
+def _series_view(
+    name: str,
+    paths: Sequence[str],
+    ranges: Mapping[str, Range],
+    previews: Mapping[str, tuple[FloatArray, FloatArray]],
+    overrides: Mapping[str, tuple[str, Rgb]] | None = None,
+    origin: str = "/series",
+) -> Any:
+    """A time series view of ``paths`` on their widest range, the legend where it hides least.
+
+    ``overrides`` names and colours series (path → (legend name, colour)); views without
+    overrides show everything under ``origin``.
+    """
+    import rerun as rr
+    import rerun.blueprint as rrb
+
+    extent = _widest([ranges.get(path) for path in paths])
+    corner = legend_corner([previews[path] for path in paths if path in previews], extent)
+    if overrides is None:
+        return rrb.TimeSeriesView(
+            origin=origin, name=name, axis_y=_axis(extent), plot_legend=rrb.PlotLegend(corner)
+        )
+    styles: dict[Any, Any] = {
+        path: rr.SeriesLines.from_fields(names=label, colors=[colour])
+        for path, (label, colour) in overrides.items()
+    }
+    return rrb.TimeSeriesView(
+        origin=origin,
+        contents=list(paths),
+        name=name,
+        axis_y=_axis(extent),
+        plot_legend=rrb.PlotLegend(corner),
+        overrides=styles,
+    )
+
+
 def _compare_tabs(
     series_paths: Sequence[str],
     bodies: Sequence[str],
     ranges: Mapping[str, Range],
+    previews: Mapping[str, tuple[FloatArray, FloatArray]],
     options: RerunOptions,
 ) -> list[Any]:
-    """The comparison tab across bodies and the wheel contact tab, where they have data."""
-    import rerun as rr
+    """The comparison tabs (:func:`compare_groups`) and the wheel contact tab, with data."""
     import rerun.blueprint as rrb
 
     logged = set(series_paths)
     parts = {body: _entity_part(body) for body in bodies}
     tabs: list[Any] = []
-    views = []
-    for compare in COMPARE_PLOTS:
-        paths = {}
-        for body in bodies:
-            candidates = [f"/series/{parts[body]}/{compare.plot}/{name}" for name in compare.series]
-            present = [path for path in candidates if path in logged]
-            if present:
-                paths[body] = present[0]
-        if len(paths) < 2:
-            continue
-        overrides: dict[Any, Any] = {
-            path: rr.SeriesLines.from_fields(names=body, colors=[_body_colour(bodies.index(body))])
-            for body, path in paths.items()
-        }
-        views.append(
-            rrb.TimeSeriesView(
-                origin="/series",
-                contents=list(paths.values()),
-                name=compare.title,
-                axis_y=_axis(_widest([ranges.get(path) for path in paths.values()])),
-                overrides=overrides,
-            )
-        )
-    if views:
-        tabs.append(rrb.Grid(*views, grid_columns=2, name="Bodies compared"))
+    for title, group in compare_groups(bodies):
+        views = []
+        for compare in COMPARE_PLOTS:
+            chosen: dict[str, tuple[str, Rgb]] = {}
+            for body in group:
+                candidates = [
+                    f"/series/{parts[body]}/{compare.plot}/{name}" for name in compare.series
+                ]
+                present = [path for path in candidates if path in logged]
+                if present:
+                    chosen[present[0]] = (body, _body_colour(bodies.index(body)))
+            if len(chosen) > 1:
+                views.append(_series_view(compare.title, list(chosen), ranges, previews, chosen))
+        if views:
+            tabs.append(rrb.Grid(*views, grid_columns=2, name=title))
     views = []
     for plot in (plot for plot in SERIES_PLOTS if plot.contact):
         wheels: dict[str, tuple[str, Rgb]] = {}
@@ -622,21 +704,10 @@ def _compare_tabs(
                         f"{body} {spec.name}",
                         colour if spec.name == "left" else _lighter(colour),
                     )
-        if not wheels:
-            continue
-        overrides = {
-            path: rr.SeriesLines.from_fields(names=name, colors=[colour])
-            for path, (name, colour) in wheels.items()
-        }
-        views.append(
-            rrb.TimeSeriesView(
-                origin="/series",
-                contents=list(wheels),
-                name=plot.heading(options),
-                axis_y=_axis(_widest([ranges.get(path) for path in wheels])),
-                overrides=overrides,
+        if wheels:
+            views.append(
+                _series_view(plot.heading(options), list(wheels), ranges, previews, wheels)
             )
-        )
     if views:
         tabs.append(rrb.Vertical(*views, name="Wheel contact"))
     return tabs
@@ -650,12 +721,13 @@ def results_blueprint(
     cameras: Cameras | None = None,
     options: RerunOptions | None = None,
     active_tab: str | None = None,
+    previews: Mapping[str, tuple[FloatArray, FloatArray]] | None = None,
 ) -> Any:
     """Return the blueprint: two 3D views and the notes beside the tabs of time series.
 
     Left: the camera following the first body, under it the whole track from above, then
-    the notes (``/info``). Right: a comparison tab across bodies and a wheel contact tab
-    (where there are several bodies, and contact channels), then one tab per body. The
+    the notes (``/info``). Right: the comparison tabs (:func:`compare_groups`) and a wheel
+    contact tab (where there are contact channels), then one tab per body. The
     time panel opens on the distance timeline; panels other than the time panel are
     collapsed.
 
@@ -666,8 +738,10 @@ def results_blueprint(
             the series of a view); series without one get the viewer's automatic range.
         cameras: Where the 3D views open (None: the viewer's default cameras).
         options: The options the series were logged with (for the ceilings in titles).
-        active_tab: Name of the tab to open on (a body name, ``"Bodies compared"`` or
-            ``"Wheel contact"``); None opens on the first.
+        active_tab: Name of the tab to open on (a body name, a group of
+            :func:`compare_groups` or ``"Wheel contact"``); None opens on the first.
+        previews: Per series entity path, thinned (distance, value) samples; each legend
+            goes to the corner where it hides the fewest (:func:`legend_corner`).
 
     Returns:
         A ``rerun.blueprint.Blueprint``.
@@ -679,19 +753,23 @@ def results_blueprint(
 
     options = options or RerunOptions()
     ranges = ranges or {}
-    tabs = _compare_tabs(series_paths, bodies, ranges, options)
+    previews = previews or {}
+    tabs = _compare_tabs(series_paths, bodies, ranges, previews, options)
+    logged = set(series_paths)
     for body in bodies:
         prefix = f"/series/{_entity_part(body)}/"
         views = []
         for plot in SERIES_PLOTS:
             paths = [f"{prefix}{plot.name}/{spec.name}" for spec in plot.series]
-            if plot.contact or not any(path in series_paths for path in paths):
+            if plot.contact or not logged.intersection(paths):
                 continue
             views.append(
-                rrb.TimeSeriesView(
+                _series_view(
+                    plot.heading(options),
+                    [path for path in paths if path in logged],
+                    ranges,
+                    previews,
                     origin=f"{prefix}{plot.name}",
-                    name=plot.heading(options),
-                    axis_y=_axis(_widest([ranges.get(path) for path in paths])),
                 )
             )
         if views:

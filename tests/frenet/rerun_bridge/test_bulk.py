@@ -165,11 +165,16 @@ def test_blueprint_views_cameras_ranges_and_tabs(tmp_path: Path, results: Any, t
     radius = next(view for view in series if view["origin"].endswith("/wheelset_front/radius_m"))
     assert radius["name"] == "Radius (m, ≤ 5000)"
 
-    # Comparison across bodies and the wheel contact plots: the bodies' series, named and
-    # coloured per body (per wheel) by overrides.
+    # The wheelsets compared and the wheel contact plots: the bodies' series, named and
+    # coloured per body (per wheel) by overrides; legends where they hide least.
     compared = {
         view["name"]: view for view in by_class["TimeSeries"] if view["origin"] == "/series"
     }
+    assert all(
+        view["legend"] in {"LeftTop", "RightTop", "LeftBottom", "RightBottom"}
+        for view in found
+        if view["class"] == "TimeSeries"
+    )
     assert set(compared) == {
         "Lateral offset y_t (mm)",
         "Angle of attack or velocity angle (deg)",

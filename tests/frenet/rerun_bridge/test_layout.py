@@ -10,6 +10,7 @@ import pytest
 
 from frenet.errors import UsageError
 from frenet.rerun_bridge import RerunOptions, envelope_indices, results_blueprint
+from frenet.rerun_bridge._layout import compare_groups, legend_corner
 
 
 def test_envelope_keeps_extremes_and_bounds_rows() -> None:
@@ -42,5 +43,29 @@ def test_ceilings_are_checked_and_tabs_named(results: Any) -> None:
     paths = ["/series/wheelset_front/bank_deg/phi", "/series/wheelset_rear/bank_deg/phi"]
     bodies = list(results.frames)
     assert results_blueprint(paths, bodies, active_tab="wheelset_rear") is not None
-    with pytest.raises(UsageError, match="no tab 'nobody'; tabs are Bodies compared"):
+    with pytest.raises(UsageError, match="no tab 'nobody'; tabs are Wheelsets compared"):
         results_blueprint(paths, bodies, active_tab="nobody")
+
+
+def test_bodies_are_compared_in_groups() -> None:
+    bogie = ["wheelset_front", "wheelset_rear", "side_frame_left", "side_frame_right", "bolster"]
+    assert compare_groups(bogie) == [
+        ("Wheelsets compared", ["wheelset_front", "wheelset_rear"]),
+        ("Other bodies compared", ["side_frame_left", "side_frame_right", "bolster"]),
+    ]
+    assert compare_groups(["wheelset_front", "wheelset_rear", "frame"]) == [
+        ("Wheelsets compared", ["wheelset_front", "wheelset_rear"])
+    ]
+    assert compare_groups(["car", "trailer"]) == [("Bodies compared", ["car", "trailer"])]
+    assert compare_groups(["wheelset"]) == []
+
+
+def test_legend_goes_where_it_hides_the_fewest_samples() -> None:
+    x = np.linspace(0.0, 300.0, 301)
+    rising = (x, x / 300.0)  # empty top left and bottom right
+    assert legend_corner([rising], (0.0, 1.0)) == "LeftTop"
+    falling = (x, 1.0 - x / 300.0)
+    assert legend_corner([falling], (0.0, 1.0)) == "RightTop"
+    high = (x, np.full_like(x, 0.95))
+    assert legend_corner([high], (0.0, 1.0)) == "LeftBottom"
+    assert legend_corner([], None) == "LeftTop"
