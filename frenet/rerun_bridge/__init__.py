@@ -46,8 +46,10 @@ on ``distance_m`` the bodies keep their places in the scene.
 
 Blueprint (:func:`results_blueprint`): a camera following the first body at a few metres
 (``EyeControls3D`` tracking its position), the whole track from above and the notes on the
-left; on the right a tab comparing the bodies (:data:`COMPARE_PLOTS`, one colour per body),
-a wheel contact tab when the per-wheel channels exist, and one tab per body. The time panel
+left; on the right the wheelsets and the other bodies compared (:data:`COMPARE_PLOTS`, one
+colour per body), a wheel contact tab when the per-wheel channels exist (a simulated
+wheelset's, read from its trajectory's metadata), and one tab per body; each legend in the
+corner where it hides the fewest samples. The time panel
 opens on ``distance_m``. Each plot opens on a robust range
 (:func:`frenet.display.robust_range`: the 1st–99th percentile plus 10 %, the widest over
 its series); radii and balance speeds are drawn at most at
