@@ -451,10 +451,13 @@ def _mass_value(value: Any, what: str) -> float:
 
 
 def noise_floors(options: AnalysisOptions, derivatives: Derivatives) -> dict[str, float]:
-    """Thresholds for one body: the options' values, raised to the smoothed noise.
+    """Interior noise floors of one body: the options' values, raised to the smoothed noise.
 
     Each floor is the larger of the option and :data:`NOISE_FLOOR_SIGMAS` standard
-    deviations of the velocity, acceleration or jerk noise the smoothing left.
+    deviations of the velocity, acceleration or jerk noise the smoothing left in the
+    interior, as reported in the metadata. The geometry applies the stationary floor per
+    sample (with the noise at the record's ends, :func:`sample_noise`); |a_n| and the jerk
+    are judged by the relative-error rule of :mod:`frenet.geometry` instead.
 
     Args:
         options: The analysis options, whose floors are the lower bounds.
@@ -700,6 +703,9 @@ def analyze(
     track: Any = None,
     flange_threshold_m: float | None = None,
     klingel: Klingel | None = None,
+    curvature_tolerance: float = DEFAULT_CURVATURE_TOLERANCE,
+    straight_curvature_1pm: float = DEFAULT_STRAIGHT_CURVATURE_1PM,
+    balance_speed_ceiling_mps: float = BALANCE_SPEED_CEILING_MPS,
 ) -> Results:
     """Analyse every body of a recording (or one trajectory).
 
@@ -724,6 +730,12 @@ def analyze(
             :data:`frenet.summaries.DEFAULT_FLANGE_THRESHOLD_M`).
         klingel: Wheelset parameters for the Klingel wavelength in the hunting summary;
             taken from the recording's metadata when not given (see ``_contact_defaults``).
+        curvature_tolerance: Largest relative error (1σ) of κ, and angular error of the
+            normal in rad, for which κ, n and φ are reported (docs/physics.md, "What the
+            noise allows").
+        straight_curvature_1pm: Samples whose |a_n| is below its noise count as straight
+            (κ = 0) only where the noise hides no curvature above this, 1/m.
+        balance_speed_ceiling_mps: Frenet balance speeds above this are NaN, m/s.
 
     Returns:
         The results: per-body tables, a summary and the choices made.
@@ -744,6 +756,9 @@ def analyze(
         curvature_floor_mps2=curvature_floor_mps2,
         jerk_floor_mps3=jerk_floor_mps3,
         gravity_mps2=gravity_mps2,
+        curvature_tolerance=curvature_tolerance,
+        straight_curvature_1pm=straight_curvature_1pm,
+        balance_speed_ceiling_mps=balance_speed_ceiling_mps,
     )
     from frenet.track import resolve_track
 
@@ -776,6 +791,9 @@ def analyze(
             "curvature_floor_mps2": curvature_floor_mps2,
             "jerk_floor_mps3": jerk_floor_mps3,
             "gravity_mps2": gravity_mps2,
+            "curvature_tolerance": curvature_tolerance,
+            "straight_curvature_1pm": straight_curvature_1pm,
+            "balance_speed_ceiling_mps": balance_speed_ceiling_mps,
         },
         "differentiation": {
             name: {

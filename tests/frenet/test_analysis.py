@@ -448,3 +448,14 @@ def test_missing_orientation_is_said_once_and_leaves_the_angle_of_attack_nan() -
     for frame in results.frames.values():
         assert frame["angle_of_attack_rad"].isna().all()
         assert np.isfinite(frame["velocity_angle_rad"]).all()
+
+
+def test_noise_rule_options_are_taken_and_recorded() -> None:
+    curve = hunting(speed=15.0, amplitude=0.005, wavelength=16.45, duration=20.0, rate_hz=100.0)
+    noisy = curve.position + np.random.default_rng(7).normal(0.0, 1e-2, curve.position.shape)
+    strict = frenet.analyze_arrays(curve.t, noisy)
+    loose = frenet.analyze_arrays(curve.t, noisy, curvature_tolerance=0.5)
+    shares = [np.isfinite(r.frames["body"]["curvature_1pm"]).mean() for r in (strict, loose)]
+    assert shares[1] > shares[0] + 0.2
+    assert loose.metadata["options"]["curvature_tolerance"] == 0.5
+    assert strict.metadata["options"]["balance_speed_ceiling_mps"] == 160.0
