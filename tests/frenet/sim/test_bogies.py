@@ -9,11 +9,11 @@ the three-piece's centrifugal-force index spikes to about 7700 N at the end of t
 spiral while the Y25's follows the track-based trend; the three-piece front wheelset and
 the Y25 rear wheelset show the most Frenet bank angle oscillation.
 
-Angle of attack is reported both ways (PHYSICS.md 6.10): from the orientation
-(``yaw_relative_rad``, the wheelset's axis against the track tangent: what the seed
-plots, constant and non-zero in the curve) and from the velocity
-(``angle_of_attack_rad``, the centre's velocity against the tangent: small, because
-the centre follows the track once the wheelset has settled).
+Angle of attack (docs/physics.md, eq. 6.10): ``angle_of_attack_rad`` is the wheelset's yaw
+against the track tangent from its orientation, as railway practice uses it and as the seed
+plots it, constant and non-zero in the curve; ``velocity_angle_rad`` is the centre's
+velocity against the tangent, small because the centre follows the track once the
+wheelset has settled.
 """
 
 from __future__ import annotations
@@ -42,8 +42,8 @@ def _sections(recording: Recording, results: Results, name: str) -> dict[str, di
     section = frame["section"].to_numpy()
     chainage = frame["s_track_m"].to_numpy()
     dt = float(np.median(np.diff(recording[name].t)))
-    yaw = np.degrees(frame["yaw_relative_rad"].to_numpy())
-    aoa = np.degrees(frame["angle_of_attack_rad"].to_numpy())
+    yaw = np.degrees(frame["angle_of_attack_rad"].to_numpy())
+    drift = np.degrees(frame["velocity_angle_rad"].to_numpy())
     phi = np.degrees(np.abs(frame["phi_rad"].to_numpy()))
     numbers = {}
     for label in recording.track.section_labels:
@@ -53,7 +53,7 @@ def _sections(recording: Recording, results: Results, name: str) -> dict[str, di
             "yaw_max": float(np.abs(yaw[m]).max()),
             "yaw_std": float(yaw[m].std()),
             "yaw_r": float(np.corrcoef(chainage[m], yaw[m])[0, 1]) if yaw[m].std() > 0 else 0.0,
-            "aoa_max": float(np.abs(aoa[m]).max()),
+            "drift_max": float(np.abs(drift[m]).max()),
             "phi_nan": float(np.isnan(phi[m]).mean()),
             "phi_p95": float(np.nanpercentile(phi[m], 95))
             if np.isfinite(phi[m]).any()
@@ -124,7 +124,7 @@ def _check_common(numbers: dict[str, object]) -> None:
         for row in table.values():
             # Within the seed's 0–1.5° range, both definitions.
             assert row["yaw_max"] < SEED_ANGLE_OF_ATTACK_MAX_DEG
-            assert row["aoa_max"] < SEED_ANGLE_OF_ATTACK_MAX_DEG
+            assert row["drift_max"] < SEED_ANGLE_OF_ATTACK_MAX_DEG
             # Never on the inner (left) rail's flange.
             assert row["flange_left_s"] == 0.0
     # Flange contact in the curve although at the balance speed: the front wheelset
@@ -244,7 +244,7 @@ def test_bogies_compared(
     def rear_curve_yaw(results: Results) -> float:
         frame = results.frames["wheelset_rear"]
         inside = frame["section"].to_numpy() == "2:curve"
-        return float(np.abs(frame["yaw_relative_rad"].to_numpy()[inside]).max())
+        return float(np.abs(frame["angle_of_attack_rad"].to_numpy()[inside]).max())
 
     assert rear_curve_yaw(y25_results) < 0.5 * rear_curve_yaw(three_piece_results)
 

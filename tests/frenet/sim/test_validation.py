@@ -23,7 +23,8 @@ from frenet.track import Section, Track
 from frenet.trajectory import Recording
 
 GRAVITY = 9.80665
-GAUGE = 1.435
+#: Cant reference of the default track: the rail-head centres, 1.500 m for 1.435 m gauge.
+CANT_REFERENCE = 1.5
 
 
 def _wavelength(recording: Recording) -> tuple[float, float]:
@@ -76,7 +77,8 @@ def _curve(radius: float, cant: float, *, lead_in: bool) -> Track:
 
 RADIUS = 1000.0
 BALANCE_SPEED = 5.0
-CANT = GAUGE * BALANCE_SPEED**2 / (GRAVITY * RADIUS)  # zero cant deficiency at 5 m/s
+# Zero cant deficiency at 5 m/s: tan φ_t = V²/(g R), with sin φ_t = h/b (the default rule).
+CANT = CANT_REFERENCE * math.sin(math.atan(BALANCE_SPEED**2 / (GRAVITY * RADIUS)))
 
 
 def test_boocock_pure_rolling_line() -> None:
@@ -138,10 +140,11 @@ def test_balance_speed() -> None:
     stays on the pure rolling line to within 1 µm."""
     slow, balanced, fast = (_constant_curve_run(f * BALANCE_SPEED) for f in (0.8, 1.0, 1.2))
     weight = 1568.0 * GRAVITY
-    # The cant G V²/(g R) balances 5 m/s in the track model's geometry (bank atan(h/G)).
+    # The cant b sin(atan(V²/(g R))) balances 5 m/s in the track model's geometry
+    # (bank asin(h/b), b the rail-head centre distance).
     assert abs(balanced["unbalanced"]) < 1e-9 * weight
     # Off balance: the closed form m (V² cos φ/R − g sin φ), φ the bank.
-    bank = math.atan(CANT / GAUGE)
+    bank = math.asin(CANT / CANT_REFERENCE)
     for run, factor in ((slow, 0.8), (fast, 1.2)):
         closed = 1568.0 * ((factor * BALANCE_SPEED) ** 2 * math.cos(bank) / RADIUS
                            - GRAVITY * math.sin(bank))  # fmt: skip
