@@ -122,7 +122,7 @@ TRACK_COLUMNS: dict[str, str] = {
 NOISE_FLOOR_SIGMAS = 3.0
 #: White-noise probes used to measure the smoothers' noise gain near the record's ends,
 #: and the seed that makes them repeatable.
-_END_PROBES = 8
+_END_PROBES = 6
 _END_SEED = 20211
 #: Where the smoothing leaves more than this multiple of its interior acceleration noise
 #: (at the record's ends) it extrapolates; its bias there is no noise figure's.

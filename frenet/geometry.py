@@ -241,12 +241,8 @@ def frenet_frame(
         straight = below & (bound_an / speed**2 <= straight_curvature_1pm)
     unresolved = moving & ~curved & ~straight
     length = accel_normal.copy()
-    error = np.full(n_samples, np.nan)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        error[curved] = np.hypot(
-            np.maximum(noise_an[curved], curvature_floor_mps2) / accel_normal[curved],
-            tangent_error[curved],
-        )
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        error = np.hypot(np.maximum(noise_an, curvature_floor_mps2) / accel_normal, tangent_error)
 
     curvature = np.full(n_samples, np.nan)
     curvature[curved] = accel_normal[curved] / speed[curved] ** 2
