@@ -55,10 +55,17 @@ MAX_BYTES = 1_000_000
 
 
 def sample_track() -> Track:
-    """The 400 m constant left curve the wheelset runs on."""
+    """The 400 m constant left curve the wheelset runs on, with the seed's cant convention.
+
+    The seed's curve: its 76.2 mm superelevation was inferred with tan φ_t = h/1.435 m
+    (eq. 6.2), so this track states that rule rather than the default over the rail-head
+    centres.
+    """
     return Track(
         [Section("curve", 400.0, "left", radius_m=RADIUS_M, superelevation_m=SUPERELEVATION_M)],
         name="curve-582m",
+        cant_reference_m=1.435,
+        cant_rule="tangent",
     )
 
 

@@ -3,11 +3,11 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data:
     frenet: '{"bodies": {"wheelset": {"mass_kg": 1568.0, "topic": "/wheelset/pose"}},
-      "format": "frenet-metadata", "track": {"format": "frenet-track", "gauge_m":
-      1.435, "name": "curve-582m", "pivot": "low-rail", "sections": [{"direction":
-      "left", "length_m": 400.0, "radius_m": 582.0, "superelevation_m": 0.0762, "type":
-      "curve"}], "start": {"heading_rad": 0.0, "x_m": 0.0, "y_m": 0.0, "z_m": 0.0},
-      "version": 1}, "version": 1}'
+      "format": "frenet-metadata", "track": {"cant_reference_m": 1.435, "cant_rule":
+      "tangent", "format": "frenet-track", "gauge_m": 1.435, "name": "curve-582m",
+      "pivot": "low-rail", "sections": [{"direction": "left", "length_m": 400.0, "radius_m":
+      582.0, "superelevation_m": 0.0762, "type": "curve"}], "start": {"heading_rad":
+      0.0, "x_m": 0.0, "y_m": 0.0, "z_m": 0.0}, "version": 1}, "version": 1}'
   duration:
     nanoseconds: 20000000000
   files:
