@@ -6,9 +6,11 @@ records, attachments and frenet metadata (:mod:`ingest.metadata`).
 
 MCAP counts come from the summary when there is one, without a scan; spans from
 the message indexes (no decompression). A file without a summary is scanned.
-ROS bags have no per-topic times, so their spans come from a pass over the raw
-messages (nothing is decoded). TF-like topics are decoded to list the transform
-pairs they hold, since those are what ``--topic TOPIC:PARENT->CHILD`` selects.
+ROS bags have no per-topic times: their spans come from the index of a ROS 1
+bag (its chunks decompressed once to check them) and from the storage files of a
+ROS 2 bag (one SQL pass over each sqlite3 file, MCAP message indexes); nothing is
+decoded. TF-like topics are decoded to list the transform pairs they hold, since
+those are what ``--topic TOPIC:PARENT->CHILD`` selects.
 """
 
 from __future__ import annotations
@@ -238,17 +240,7 @@ def _inspect_bag(path: Path, decode_tf: bool) -> Inspection:
 
     with BagSource(path) as source:
         catalog = source.catalog()
-        spans: dict[str, tuple[int, int]] = {}
-        reader = source.reader
-        wanted = [c for c in reader.connections if c.topic in catalog]
-        if wanted:
-            for connection, timestamp, _ in reader.messages(connections=wanted):
-                old = spans.get(connection.topic)
-                spans[connection.topic] = (
-                    (timestamp, timestamp)
-                    if old is None
-                    else (min(old[0], timestamp), max(old[1], timestamp))
-                )
+        spans = source.spans()
 
         def load_pairs(info: TopicInfo) -> PairProblems | None:
             return _pair_problems(source.columns(info.topic), info) if decode_tf else None
