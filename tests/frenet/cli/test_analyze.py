@@ -1,53 +1,13 @@
-"""The ``frenet`` command, run as a subprocess on real files."""
+"""The ``frenet analyze`` and ``frenet compare`` verbs, run as a subprocess on real files."""
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
-
-
-def frenet_cli(*args: str | Path) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "frenet", *map(str, args)],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        check=False,
-    )
-
-
-def write_circle_csv(path: Path, *, rows: int = 400, body: str | None = None) -> Path:
-    t = np.arange(rows) * 0.01
-    radius, speed = 100.0, 10.0
-    angle = speed / radius * t
-    table = pd.DataFrame(
-        {
-            "time_s": t,
-            "x_m": radius * np.sin(angle),
-            "y_m": radius * (1 - np.cos(angle)),
-            "z_m": 0.0,
-        }
-    )
-    if body:
-        table.insert(0, "body", body)
-    table.to_csv(path, index=False, float_format="%.17g")
-    return path
-
-
-def assert_one_line_error(
-    result: subprocess.CompletedProcess[str], status: int, *parts: str
-) -> None:
-    assert result.returncode == status, result.stderr
-    assert "Traceback" not in result.stderr
-    lines = [line for line in result.stderr.splitlines() if line.startswith("frenet: error")]
-    assert len(lines) == 1, result.stderr
-    for part in parts:
-        assert part in lines[0], lines[0]
+from cli_run import SAMPLES, assert_one_line_error, frenet_cli, write_circle_csv
 
 
 def test_analyze_good_file_prints_summary_and_writes_outputs(tmp_path: Path) -> None:
@@ -129,56 +89,8 @@ def test_missing_file_is_a_data_error(tmp_path: Path) -> None:
     assert_one_line_error(frenet_cli("analyze", tmp_path / "nope.csv"), 1, "nope.csv")
 
 
-@pytest.mark.parametrize(
-    "args",
-    [
-        ["--smoothing", "magic"],
-        ["--mass", "heavy"],
-        ["--mass", "-5"],
-        ["--body", "rotor"],
-        ["--up", "x"],
-    ],
-)
-def test_usage_errors_exit_2(tmp_path: Path, args: list[str]) -> None:
-    source = write_circle_csv(tmp_path / "circle.csv")
-    result = frenet_cli("analyze", source, *args)
-    assert result.returncode == 2, result.stderr
-    assert "Traceback" not in result.stderr
-
-
-def test_unknown_output_suffix_is_a_usage_error(tmp_path: Path) -> None:
-    source = write_circle_csv(tmp_path / "circle.csv")
-    result = frenet_cli("analyze", source, "--out", tmp_path / "out.xlsx", "--smoothing", "finite")
-    assert_one_line_error(result, 2, ".xlsx")
-    assert not (tmp_path / "out.xlsx").exists()
-
-
-def test_version_and_no_verb() -> None:
-    assert frenet_cli("--version").stdout.startswith("frenet ")
-    assert frenet_cli().returncode == 2
-
-
-def test_track_verb_prints_sections_and_exports_table(tmp_path: Path) -> None:
-    out = tmp_path / "track.csv"
-    result = frenet_cli("track", "seed-300m", "--out", out, "--step", "0.5")
-    assert result.returncode == 0, result.stderr
-    assert "seed-300m: 300.000 m, gauge 1.435 m" in result.stdout
-    assert "2:curve         90.000   180.000        +582.0      76.2" in result.stdout
-    table = pd.read_csv(out)
-    expected = ["s_m", "x_m", "y_m", "z_m", "curvature_1pm", "superelevation_m", "bank_rad"]
-    assert set(expected) <= set(table.columns)
-    assert len(table) == 601
-    curve = table[table["section"] == "2:curve"]
-    np.testing.assert_allclose(curve["curvature_1pm"], 1 / 582.0, rtol=1e-12)
-    np.testing.assert_allclose(curve["bank_rad"], np.arctan(0.0762 / 1.435), rtol=1e-12)
-
-
-def test_track_verb_unknown_track_is_usage_error() -> None:
-    assert_one_line_error(frenet_cli("track", "nowhere-9km"), 2, "nowhere-9km")
-
-
 def test_analyze_with_track_prints_sections(tmp_path: Path) -> None:
-    sample = Path(__file__).parents[2] / "sample_data" / "wheelset_hunting.csv"
+    sample = SAMPLES / "wheelset_hunting.csv"
     out = tmp_path / "out.csv"
     result = frenet_cli("analyze", sample, "--track", "seed-300m", "--out", out)
     assert result.returncode == 0, result.stderr
@@ -191,7 +103,7 @@ def test_analyze_with_track_prints_sections(tmp_path: Path) -> None:
 
 
 def test_analyze_writes_rerun_plots_and_report(tmp_path: Path) -> None:
-    sample = Path(__file__).parents[2] / "sample_data" / "wheelset_hunting.csv"
+    sample = SAMPLES / "wheelset_hunting.csv"
     rrd, plots, report = tmp_path / "run.rrd", tmp_path / "figures", tmp_path / "report.html"
     result = frenet_cli(
         "analyze", sample, "--track", "seed-300m", "--rrd", rrd, "--plots", plots,
@@ -213,20 +125,6 @@ def test_compare_writes_overlays(tmp_path: Path) -> None:
     written = [Path(line) for line in result.stdout.splitlines()]
     assert written
     assert all(p.exists() and p.suffix == ".png" for p in written)
-
-
-SAMPLES = Path(__file__).parents[2] / "sample_data"
-
-
-def test_inspect_lists_topics_and_metadata() -> None:
-    result = frenet_cli("inspect", SAMPLES / "wheelset_ros2.mcap")
-    assert result.returncode == 0, result.stderr
-    assert "/wheelset/pose" in result.stdout
-    assert "geometry_msgs/PoseStamped" in result.stdout
-    assert "2001" in result.stdout
-    as_json = frenet_cli("inspect", SAMPLES / "wheelset_ros1.bag", "--json")
-    assert as_json.returncode == 0, as_json.stderr
-    assert '"/wheelset/pose"' in as_json.stdout
 
 
 def test_unknown_topic_lists_the_usable_ones() -> None:
@@ -266,45 +164,6 @@ def test_hunting_against_klingel_from_the_command_line() -> None:
     assert "4:tangent: wavelength 16.45 m (Klingel 16.45 m)" in result.stdout
     bad = frenet_cli("analyze", SAMPLES / "wheelset_hunting.csv", "--klingel", "1,2")
     assert_one_line_error(bad, 2, "--klingel")
-
-
-def test_simulate_writes_an_mcap_that_analyze_reads_without_options(tmp_path: Path) -> None:
-    out = tmp_path / "run.mcap"
-    result = frenet_cli("simulate", "wheelset", "--speed", "15", "--rate", "100", "-o", out)
-    assert result.returncode == 0, result.stderr
-    assert "wheelset:" in result.stdout
-    table_out = tmp_path / "table.csv"
-    analysed = frenet_cli("analyze", out, "--out", table_out)
-    assert analysed.returncode == 0, analysed.stderr
-    assert "[1568 kg]" in analysed.stdout  # mass and track travel inside the file
-    curve = pd.read_csv(table_out).query("section == '2:curve'")
-    np.testing.assert_allclose(curve["track_centrifugal_force_N"], 606.2, rtol=2e-3)
-
-
-def test_simulate_parameters_round_trip_and_bad_values(tmp_path: Path) -> None:
-    params = tmp_path / "wheelset.yaml"
-    written = frenet_cli("simulate", "wheelset", "--write-params", params)
-    assert written.returncode == 0, written.stderr
-    assert params.exists()
-    bad = frenet_cli("simulate", "wheelset", "--set", "no_such_key=3")
-    assert bad.returncode == 2, bad.stderr
-    assert "no_such_key" in bad.stderr
-    assert "Traceback" not in bad.stderr
-
-
-def test_simulated_bogie_analyses_with_every_body_in_the_section_table(tmp_path: Path) -> None:
-    out = tmp_path / "run.mcap"
-    simulated = frenet_cli("simulate", "three-piece", "--rate", "100", "-o", out)
-    assert simulated.returncode == 0, simulated.stderr
-    result = frenet_cli("analyze", out)
-    assert result.returncode == 0, result.stderr
-    assert "Traceback" not in result.stderr
-    # Side frames ride off the centreline: no flange row, shown as n/a, not a KeyError.
-    side = result.stdout.split("  side_frame_left\n", 1)[1].splitlines()[0]
-    assert side.startswith("  0:tangent"), side
-    assert side.split()[-2:] == ["n/a", "n/a"], side
-    wheelset = result.stdout.split("  wheelset_front\n", 1)[1].splitlines()[0]
-    assert "n/a" not in wheelset
 
 
 def test_up_minus_y_as_a_separate_argument(tmp_path: Path) -> None:
@@ -356,30 +215,6 @@ def test_columns_and_time_unit_from_the_command_line(tmp_path: Path) -> None:
     assert_one_line_error(bad, 2, "--columns")
 
 
-@pytest.mark.parametrize(("signal_number", "status"), [(15, 143), (2, 130)])
-def test_a_signal_mid_run_leaves_no_output_and_no_temporary(
-    tmp_path: Path, signal_number: int, status: int
-) -> None:
-    import signal as signals
-    import time
-
-    out = tmp_path / "slow.mcap"
-    process = subprocess.Popen(
-        [sys.executable, "-m", "frenet", "simulate", "three-piece", "--speed", "2", "-o", out],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    time.sleep(3.0)  # tables built, integrating: 150 s of simulated time take far longer
-    assert process.poll() is None, "the run ended before the signal"
-    process.send_signal(signals.Signals(signal_number))
-    _, stderr = process.communicate(timeout=60)
-    assert process.returncode == status, stderr
-    assert "Traceback" not in stderr
-    assert stderr.strip().splitlines()[-1].startswith("frenet: ")
-    assert list(tmp_path.iterdir()) == []
-
-
 def test_ground_truth_text_formats_from_the_command_line(tmp_path: Path) -> None:
     from scipy.spatial.transform import Rotation
 
@@ -413,15 +248,8 @@ def test_ground_truth_text_formats_from_the_command_line(tmp_path: Path) -> None
     assert_one_line_error(missing, 2, "rate")
 
 
-def test_write_params_keeps_the_sets_of_the_command_line(tmp_path: Path) -> None:
-    params = tmp_path / "wheelset.yaml"
-    result = frenet_cli(
-        "simulate", "wheelset", "--set", "mass_kg=1500", "--rate", "100", "--write-params", params
-    )
-    assert result.returncode == 0, result.stderr
-    from frenet.sim.params import read_params_file
-    from frenet.sim.run import parameter_table
-
-    values = read_params_file(params, parameter_table("wheelset"))
-    assert values["mass_kg"] == 1500.0
-    assert values["sample_rate_hz"] == 100.0
+def test_unknown_output_suffix_is_a_usage_error(tmp_path: Path) -> None:
+    source = write_circle_csv(tmp_path / "circle.csv")
+    result = frenet_cli("analyze", source, "--out", tmp_path / "out.xlsx", "--smoothing", "finite")
+    assert_one_line_error(result, 2, ".xlsx")
+    assert not (tmp_path / "out.xlsx").exists()

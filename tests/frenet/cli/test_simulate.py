@@ -1,0 +1,62 @@
+"""The ``frenet simulate`` verb from the command line, and its outputs analysed."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from cli_run import frenet_cli
+
+
+def test_simulate_writes_an_mcap_that_analyze_reads_without_options(tmp_path: Path) -> None:
+    out = tmp_path / "run.mcap"
+    result = frenet_cli("simulate", "wheelset", "--speed", "15", "--rate", "100", "-o", out)
+    assert result.returncode == 0, result.stderr
+    assert "wheelset:" in result.stdout
+    table_out = tmp_path / "table.csv"
+    analysed = frenet_cli("analyze", out, "--out", table_out)
+    assert analysed.returncode == 0, analysed.stderr
+    assert "[1568 kg]" in analysed.stdout  # mass and track travel inside the file
+    curve = pd.read_csv(table_out).query("section == '2:curve'")
+    np.testing.assert_allclose(curve["track_centrifugal_force_N"], 606.2, rtol=2e-3)
+
+
+def test_simulate_parameters_round_trip_and_bad_values(tmp_path: Path) -> None:
+    params = tmp_path / "wheelset.yaml"
+    written = frenet_cli("simulate", "wheelset", "--write-params", params)
+    assert written.returncode == 0, written.stderr
+    assert params.exists()
+    bad = frenet_cli("simulate", "wheelset", "--set", "no_such_key=3")
+    assert bad.returncode == 2, bad.stderr
+    assert "no_such_key" in bad.stderr
+    assert "Traceback" not in bad.stderr
+
+
+def test_simulated_bogie_analyses_with_every_body_in_the_section_table(tmp_path: Path) -> None:
+    out = tmp_path / "run.mcap"
+    simulated = frenet_cli("simulate", "three-piece", "--rate", "100", "-o", out)
+    assert simulated.returncode == 0, simulated.stderr
+    result = frenet_cli("analyze", out)
+    assert result.returncode == 0, result.stderr
+    assert "Traceback" not in result.stderr
+    # Side frames ride off the centreline: no flange row, shown as n/a, not a KeyError.
+    side = result.stdout.split("  side_frame_left\n", 1)[1].splitlines()[0]
+    assert side.startswith("  0:tangent"), side
+    assert side.split()[-2:] == ["n/a", "n/a"], side
+    wheelset = result.stdout.split("  wheelset_front\n", 1)[1].splitlines()[0]
+    assert "n/a" not in wheelset
+
+
+def test_write_params_keeps_the_sets_of_the_command_line(tmp_path: Path) -> None:
+    params = tmp_path / "wheelset.yaml"
+    result = frenet_cli(
+        "simulate", "wheelset", "--set", "mass_kg=1500", "--rate", "100", "--write-params", params
+    )
+    assert result.returncode == 0, result.stderr
+    from frenet.sim.params import read_params_file
+    from frenet.sim.run import parameter_table
+
+    values = read_params_file(params, parameter_table("wheelset"))
+    assert values["mass_kg"] == 1500.0
+    assert values["sample_rate_hz"] == 100.0
