@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pytest
 from cli_run import frenet_cli
 
 
@@ -46,6 +47,22 @@ def test_simulated_bogie_analyses_with_every_body_in_the_section_table(tmp_path:
     assert side.split()[-2:] == ["n/a", "n/a"], side
     wheelset = result.stdout.split("  wheelset_front\n", 1)[1].splitlines()[0]
     assert "n/a" not in wheelset
+
+
+@pytest.mark.parametrize("preset", ["wheelset", "wheelset-p1", "cone", "y25"])
+def test_every_preset_analyses_from_its_mcap_with_the_printed_summary(
+    tmp_path: Path, preset: str
+) -> None:
+    out = tmp_path / f"{preset}.mcap"
+    simulated = frenet_cli("simulate", preset, "--rate", "100", "-o", out)
+    assert simulated.returncode == 0, simulated.stderr
+    result = frenet_cli("analyze", out)
+    assert result.returncode == 0, result.stderr
+    assert "Traceback" not in result.stderr
+    bodies = [line.split("  [")[0] for line in result.stdout.splitlines() if "  [" in line]
+    assert bodies, result.stdout
+    for body in bodies:  # every body has its block in the section table
+        assert f"\n  {body}\n  0:tangent" in result.stdout, body
 
 
 def test_write_params_keeps_the_sets_of_the_command_line(tmp_path: Path) -> None:
