@@ -180,7 +180,12 @@ class BodyAnalysis:
     track_columns: Mapping[str, np.ndarray[Any, Any]] | None = None
 
     def to_frame(self) -> pd.DataFrame:
-        """Return the per-sample columns of :data:`COLUMNS` as a DataFrame (N rows)."""
+        """Return the per-sample columns of :data:`COLUMNS` as a DataFrame (N rows).
+
+        The columns computed for this body share memory with :attr:`frame`,
+        :attr:`forces` and :attr:`track_columns`; those from the trajectory and the
+        derivatives are copies.
+        """
         traj, der, geo, frc = self.trajectory, self.derivatives, self.frame, self.forces
         arc = np.concatenate(
             ([0.0], np.cumsum(0.5 * (geo.speed[1:] + geo.speed[:-1]) * np.diff(traj.t)))
@@ -346,20 +351,22 @@ def _robust(
 
 
 def _table(columns: Mapping[str, Any]) -> pd.DataFrame:
-    """Build a DataFrame whose float columns share one block (N rows).
+    """Build a DataFrame over the columns, each its own block (N rows).
 
-    pandas would otherwise stack the separate arrays into blocks itself, which costs
-    more than the analysis on long series. Columns keep the order of ``columns``.
+    Stacking the columns into one 2-D block would copy every one of them, which costs
+    more time and memory than the analysis on long series. Writable arrays (the ones the
+    analysis computed for this body) become columns as they are; read-only arrays (the
+    recording's and the derivatives', which bodies may share) are copied, so that the
+    frame can be written to. Float columns are float64; columns keep the order of
+    ``columns``.
     """
-    floats = {name: value for name, value in columns.items() if np.asarray(value).dtype.kind == "f"}
-    n_rows = len(next(iter(columns.values())))
-    block = np.empty((n_rows, len(floats)), dtype=np.float64, order="F")  # columns contiguous
-    for index, value in enumerate(floats.values()):
-        block[:, index] = value
-    frame: pd.DataFrame = pd.DataFrame(block, columns=list(floats), copy=False)
-    for position, (name, value) in enumerate(columns.items()):
-        if name not in floats:
-            frame.insert(position, name, value)
+    owned: dict[str, Any] = {}
+    for name, value in columns.items():
+        array = np.asarray(value)
+        if array.dtype.kind == "f":
+            array = array.astype(np.float64, copy=False)
+        owned[name] = array if array.flags.writeable else array.copy()
+    frame: pd.DataFrame = pd.DataFrame(owned, copy=False)
     return frame
 
 

@@ -221,83 +221,83 @@ def frenet_frame(
     speed = np.sqrt(rowdot(v, v))
     moving = speed >= np.maximum(stationary_speed_mps, NOISE_SIGMAS * sigma_v)
     still = ~moving
-    flags = np.where(moving, 0, SampleFlag.STATIONARY | SampleFlag.PHI_UNDEFINED).astype(np.int64)
 
+    # Tangent with zeros where undefined, for the products below.
+    t_safe = np.zeros_like(v)
+    np.divide(v, speed[:, None], out=t_safe, where=moving[:, None])
     with np.errstate(divide="ignore", invalid="ignore"):
-        t_safe = v / speed[:, None]
         # Direction error of t (rad); it also leaks s̈ into a_n.
         tangent_error = np.where(moving, sigma_v / speed, np.inf)
-    t_safe[still] = 0.0  # tangent with zeros where undefined, for the products below
 
     accel_tangential = rowdot(t_safe, a)
     normal = a - accel_tangential[:, None] * t_safe  # a_n, normalised below
-    accel_normal = np.sqrt(rowdot(normal, normal))
+    length = np.sqrt(rowdot(normal, normal))  # |a_n|, or the jerk's where κ = 0
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         noise_an = np.hypot(sigma_a, accel_tangential * tangent_error)
         bound_an = np.maximum(curvature_floor_mps2, noise_an / tolerance)
-        relative = np.hypot(noise_an / accel_normal, 2.0 * tangent_error)
-        curved = moving & (accel_normal >= bound_an) & (relative <= tolerance)
-        below = moving & (accel_normal < bound_an) & np.isfinite(bound_an)
+        relative = np.hypot(noise_an / length, 2.0 * tangent_error)
+        curved = moving & (length >= bound_an) & (relative <= tolerance)
+        below = moving & (length < bound_an) & np.isfinite(bound_an)
         straight = below & (bound_an / speed**2 <= straight_curvature_1pm)
+        error = np.hypot(np.maximum(noise_an, curvature_floor_mps2) / length, tangent_error)
+        curvature = np.where(curved, length / speed**2, np.where(straight, 0.0, np.nan))
+    del noise_an, bound_an, relative
     unresolved = moving & ~curved & ~straight
-    length = accel_normal.copy()
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        error = np.hypot(np.maximum(noise_an, curvature_floor_mps2) / accel_normal, tangent_error)
-
-    curvature = np.full(n_samples, np.nan)
-    curvature[curved] = accel_normal[curved] / speed[curved] ** 2
-    curvature[straight] = 0.0
-    accel_normal[below] = 0.0
-    accel_normal[unresolved & ~below] = np.nan
-    accel_tangential[still] = np.nan
-    accel_normal[still] = np.nan
-    flags[unresolved] |= SampleFlag.CURVATURE_UNRESOLVED | SampleFlag.PHI_UNDEFINED
+    accel_normal = np.where(below, 0.0, length)
+    np.copyto(accel_normal, np.nan, where=still | (unresolved & ~below))
+    np.copyto(accel_tangential, np.nan, where=still)
+    flags = (
+        still * (SampleFlag.STATIONARY | SampleFlag.PHI_UNDEFINED)
+        | unresolved * (SampleFlag.CURVATURE_UNRESOLVED | SampleFlag.PHI_UNDEFINED)
+        | straight * SampleFlag.ZERO_CURVATURE_LIMIT
+    ).astype(np.int64)
 
     # Where κ = 0 the normal comes from the normal-plane jerk (the de l'Hôpital limit).
-    defined = curved.copy()
+    defined = curved
     if straight.any():
-        rows = np.flatnonzero(straight)
-        j_rows, t_rows = j[rows], t_safe[rows]
-        along = rowdot(t_rows, j_rows)
-        jerk_normal = j_rows - along[:, None] * t_rows
+        along = rowdot(t_safe, j)
+        jerk_normal = j - along[:, None] * t_safe
         jerk_length = np.sqrt(rowdot(jerk_normal, jerk_normal))
-        noise_jn = np.hypot(sigma_j[rows], along * tangent_error[rows])
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            noise_jn = np.hypot(sigma_j, along * tangent_error)
             jerk_error = np.hypot(
-                np.maximum(noise_jn, jerk_floor_mps3) / jerk_length, tangent_error[rows]
+                np.maximum(noise_jn, jerk_floor_mps3) / jerk_length, tangent_error
             )
-            usable = (jerk_length >= np.maximum(jerk_floor_mps3, noise_jn / tolerance)) & (
-                jerk_error <= tolerance
+            usable = straight & (
+                (jerk_length >= np.maximum(jerk_floor_mps3, noise_jn / tolerance))
+                & (jerk_error <= tolerance)
             )
-        normal[rows] = jerk_normal
-        length[rows] = jerk_length
-        error[rows[usable]] = jerk_error[usable]
-        defined[rows[usable]] = True
-        flags[rows] |= SampleFlag.ZERO_CURVATURE_LIMIT
-        flags[rows[~usable]] |= SampleFlag.PHI_UNDEFINED
-    normal[defined] /= length[defined, None]
-    normal[~defined] = np.nan
-    error[~defined] = np.nan
+        np.copyto(normal, jerk_normal, where=straight[:, None])
+        np.copyto(length, jerk_length, where=straight)
+        np.copyto(error, jerk_error, where=usable)
+        defined = curved | usable
+        flags |= (straight & ~usable) * SampleFlag.PHI_UNDEFINED
+        del along, jerk_normal, jerk_length, noise_jn, jerk_error, usable
+    np.divide(normal, length[:, None], out=normal, where=defined[:, None])
+    np.copyto(normal, np.nan, where=~defined[:, None])
+    np.copyto(error, np.nan, where=~defined)
 
     # Signed normal: σ = sign(t_x n_y − t_y n_x), or −sign(n_z) where the plane is vertical.
     lateral = t_safe[:, 0] * normal[:, 1] - t_safe[:, 1] * normal[:, 0]
     with np.errstate(invalid="ignore"):
         vertical = defined & (np.abs(lateral) <= NOISE_SIGMAS * error)
-        sigma = np.where(lateral < 0.0, -1.0, 1.0)
-        sigma[vertical] = np.where(normal[vertical, 2] > 0.0, -1.0, 1.0)
-    flags[vertical] |= SampleFlag.VERTICAL_PLANE
+        sigma = np.where(
+            vertical,
+            np.where(normal[:, 2] > 0.0, -1.0, 1.0),
+            np.where(lateral < 0.0, -1.0, 1.0),
+        )
+    flags |= vertical * SampleFlag.VERTICAL_PLANE
     normal *= sigma[:, None]
     curvature_signed = np.where(curved, curvature * sigma, curvature)
     binormal = _cross(t_safe, normal)
 
     cross_va = _cross(v, a)
-    torsion = np.full(n_samples, np.nan)
-    torsion[curved] = rowdot(cross_va[curved], j[curved]) / rowdot(
-        cross_va[curved], cross_va[curved]
-    )
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        torsion = np.where(curved, rowdot(cross_va, j) / rowdot(cross_va, cross_va), np.nan)
+    del cross_va
 
     tangent = t_safe
-    tangent[still] = np.nan
+    np.copyto(tangent, np.nan, where=still[:, None])
     psi = np.arctan2(tangent[:, 1], tangent[:, 0])
     theta = np.arctan2(tangent[:, 2], np.hypot(tangent[:, 0], tangent[:, 1]))
     phi = np.arctan2(-normal[:, 2], np.abs(lateral))

@@ -129,6 +129,22 @@ def test_mass_mapping_and_missing_mass() -> None:
         frenet.analyze(body, smoothing="finite", mass={"rotor": 1.0})
 
 
+def test_frames_can_be_written_to_without_touching_another_body() -> None:
+    curve = circle(radius=100.0, speed=10.0, duration=1.0)
+    # Both bodies share the time axis and the (read-only) position array.
+    body = Trajectory(name="bogie", t=curve.t, position=curve.position)
+    other = Trajectory(name="frame", t=curve.t, position=curve.position)
+    results = frenet.analyze(Recording.of(body, other), smoothing="finite", mass=MASS)
+    frame, kept = results.frames["bogie"], results.frames["frame"].copy()
+    for column in ("time_s", "x_m", "vx_mps", "curvature_1pm", "tangent_x", "flags"):
+        frame.loc[3, column] = 7
+        frame[column] = frame[column] * 2
+        assert frame.loc[3, column] == 14
+    pd.testing.assert_frame_equal(results.frames["frame"], kept)
+    np.testing.assert_array_equal(body.t, curve.t)
+    np.testing.assert_array_equal(body.position, curve.position)
+
+
 def test_recorded_derivatives_are_used_as_given() -> None:
     curve = tilted_circle(radius=50.0, beta=0.1, speed=10.0)
     results = frenet.analyze_arrays(
