@@ -140,7 +140,7 @@ class _Source:
                 records = ((n, line.split()) for n, line in enumerate(handle, start=1))
             else:
                 records = _csv_records(
-                    csv.reader(handle, delimiter=self.sep, skipinitialspace=True)
+                    self.path, csv.reader(handle, delimiter=self.sep, skipinitialspace=True)
                 )
             header_seen = False
             for line, fields in records:
@@ -151,10 +151,20 @@ class _Source:
                 header_seen = True
 
 
-def _csv_records(reader: Any) -> Iterator[tuple[int, list[str]]]:
-    """Yield (first line, fields) for each record of a ``csv.reader``."""
+def _csv_records(path: Path, reader: Any) -> Iterator[tuple[int, list[str]]]:
+    """Yield (first line, fields) for each record of a ``csv.reader``.
+
+    Raises:
+        DataError: If the csv module cannot split a record (a field over its size limit).
+    """
     previous = 0
-    for fields in reader:
+    while True:
+        try:
+            fields = next(reader)
+        except StopIteration:
+            return
+        except csv.Error as error:
+            raise DataError(f"{path}: line {previous + 1}: {error}") from None
         yield previous + 1, fields
         previous = reader.line_num
 
@@ -527,8 +537,12 @@ def _time_values(path: Path, raw: NDArray[Any], unit: str) -> NDArray[Any]:
     per_unit = TIME_UNITS[unit]
     if raw.dtype.kind in "iu":
         limit = _INT64_MAX // per_unit
-        if raw.size and int(np.abs(raw).max()) > limit:
-            raise DataError(f"{path}: time values exceed the int64 nanosecond range")
+        # Python integers: np.abs(-2**63) overflows to a negative number.
+        low, high = (int(raw.min()), int(raw.max())) if raw.size else (0, 0)
+        if max(-low, high) > limit or (high - low) * per_unit > _INT64_MAX:
+            raise DataError(
+                f"{path}: time values {low} … {high} exceed the int64 nanosecond range"
+            )
         return raw.astype(np.int64) * per_unit
     seconds = raw.astype(np.float64)
     return seconds if unit == "s" else seconds / (TIME_UNITS["s"] // per_unit)

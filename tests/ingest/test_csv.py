@@ -576,3 +576,20 @@ def test_integer_nanosecond_stamps_are_detected_and_said(tmp_path: Path) -> None
     # A stated unit is used as given, without a warning.
     seconds = read_csv(path, columns={"time_s": "stamp"}, time_unit="ns")["stamps"]
     assert seconds.t[-1] == pytest.approx(0.49, abs=1e-12)
+
+
+def test_a_field_over_the_csv_modules_limit_is_one_line(tmp_path: Path) -> None:
+    path = tmp_path / "long.csv"
+    path.write_text(
+        "time_s,x_m,y_m,z_m\n0,0,0,0\n1,1,0,0\n2," + "1" * 200_000 + ",0,0\n3,abc,0,0\n"
+    )
+    with pytest.raises(DataError, match=r"long.csv: line 4: field larger than field limit"):
+        read_csv(path)
+
+
+def test_integer_times_beyond_int64_nanoseconds_are_refused(tmp_path: Path) -> None:
+    path = tmp_path / "wrap.csv"
+    rows = ["-9223372036854775808,0,0,0", *(f"{i * 10**7},{i * 0.1},0,0" for i in range(1, 50))]
+    path.write_text("time_s,x_m,y_m,z_m\n" + "\n".join(rows) + "\n")
+    with pytest.raises(DataError, match=r"wrap.csv: time values -9223372036854775808 … "):
+        read_csv(path, time_unit="ns")
