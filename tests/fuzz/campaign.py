@@ -26,12 +26,21 @@ from pathlib import Path
 
 from fuzz.mutate import mutate
 from fuzz.runner import CLASSES, FAILURES, FLAGS, Execution, Runner, classify
-from fuzz.seeds import REPO, Seed, materialise, write_motion_csv
+from fuzz.seeds import (
+    SAMPLES,
+    Seed,
+    materialise,
+    write_motion_csv,
+    write_motion_track,
+)
 
 HOSTILE = Path(__file__).resolve().parents[1] / "data" / "hostile"
 MANIFEST = HOSTILE / "cases.json"
-#: The regression set stays small.
+#: The regression set stays small: at most this many bytes in all, and per input.
 MAX_HOSTILE_BYTES = 2_000_000
+MAX_INPUT_BYTES = 150_000
+#: Kinds of file (:data:`fuzz.mutate.OPERATORS`) that are text.
+TEXT_KINDS = ("csv", "yaml", "json")
 
 
 @dataclass(frozen=True)
@@ -75,9 +84,12 @@ class Outcome:
     def signature(self) -> str:
         """What makes two failures the same: class, exception and the project frame.
 
-        For a run that is clean apart from its flags: the flags, the format and the verb.
+        A hang stops wherever the timer fires, so hangs are told apart by the format and
+        the verb; so are runs that are clean apart from their flags.
         """
         run = self.execution
+        if self.klass == "hang":
+            return f"hang in {self.case.command[0]} ({self.case.seed.format})"
         if self.klass in FAILURES:
             where = run.project_frame() or run.innermost_frame() or run.fault[-80:].strip()
             return f"{self.klass} {run.exception or '-'} at {where or '?'}"
@@ -111,7 +123,7 @@ def digest(folder: Path) -> str:
 
 def warm_commands() -> list[list[str]]:
     """Commands that load every reader and verb (for :class:`fuzz.runner.Runner`)."""
-    samples = REPO / "sample_data"
+    samples = SAMPLES
     return [
         ["analyze", str(samples / "wheelset_ros2.mcap"), "-q"],
         ["inspect", str(samples / "wheelset_ros1.bag")],
@@ -126,20 +138,27 @@ def warm_commands() -> list[list[str]]:
 
 
 @functools.cache
-def _motion_csv() -> bytes:
+def _helper(name: str) -> bytes:
+    """The bytes of a helper file: ``motion.csv`` or ``track.yaml`` (see :func:`argv_for`)."""
+    write = write_motion_csv if name == "motion.csv" else write_motion_track
     with tempfile.TemporaryDirectory() as folder:
-        return write_motion_csv(Path(folder) / "motion.csv").read_bytes()
+        return write(Path(folder) / name).read_bytes()
 
 
 def argv_for(command: Sequence[str], input_path: Path, folder: Path) -> list[str]:
-    """Fill an argv template; ``{csv}`` becomes a small recording written into ``folder``."""
+    """Fill an argv template (see :data:`fuzz.seeds.RECORDING_COMMANDS`).
+
+    ``{csv}`` and ``{track}`` become the small recording and its track, written into
+    ``folder``.
+    """
     argv = []
     for part in command:
-        if part == "{csv}":
-            helper = folder / "motion.csv"
-            helper.write_bytes(_motion_csv())
-            part = str(helper)
-        argv.append(part.replace("{input}", str(input_path)))
+        for placeholder, name in (("{csv}", "motion.csv"), ("{track}", "track.yaml")):
+            if placeholder in part:
+                (folder / name).write_bytes(_helper(name))
+                part = part.replace(placeholder, str(folder / name))
+        part = part.replace("{samples}", str(SAMPLES)).replace("{input}", str(input_path))
+        argv.append(part)
     return argv
 
 
@@ -171,14 +190,28 @@ def check(
     return klass, flags, execution
 
 
-def execute(runner: Runner, case: Case, scratch: Path, mutant: bytes | None = None) -> Outcome:
-    """Lay out the case (or another ``mutant`` of its seed) in ``scratch``, run and classify it."""
+def execute(
+    runner: Runner,
+    case: Case,
+    scratch: Path,
+    mutant: bytes | None = None,
+    emptied: Sequence[str] = (),
+) -> Outcome:
+    """Lay out the case in ``scratch``, run and classify it.
+
+    Args:
+        runner: Runs the command.
+        case: The case.
+        scratch: Working directory.
+        mutant: Other bytes for the mutated file (while minimising).
+        emptied: Other members of a bag directory to cut to nothing (while minimising).
+    """
     folder = scratch / "case"
     shutil.rmtree(folder, ignore_errors=True)
     folder.mkdir(parents=True)
     data = case.mutant if mutant is None else mutant
     klass, flags, execution = check(
-        runner, case.command, lambda into: materialise(case.seed, data, into), folder
+        runner, case.command, lambda into: materialise(case.seed, data, into, emptied), folder
     )
     return Outcome(case, klass, flags, execution)
 
@@ -198,9 +231,12 @@ def run(
     scratch: Path,
     *,
     seconds: float | None = None,
-    progress: Callable[[Outcome], None] | None = None,
+    progress: Callable[[int, Outcome], None] | None = None,
 ) -> list[Outcome]:
-    """Execute cases from ``stream`` until it ends or ``seconds`` have passed."""
+    """Execute cases from ``stream`` until it ends or ``seconds`` have passed.
+
+    ``progress`` is called after each execution with the number done and the outcome.
+    """
     outcomes = []
     start = time.monotonic()
     for case in stream:
@@ -209,7 +245,7 @@ def run(
         outcome = execute(runner, case, scratch)
         outcomes.append(outcome)
         if progress is not None:
-            progress(outcome)
+            progress(len(outcomes), outcome)
     return outcomes
 
 
@@ -256,38 +292,69 @@ def describe(outcome: Outcome) -> str:
     error = next((line for line in run_.stderr.splitlines() if line.startswith("frenet: ")), "")
     said = f"{run_.exception}: {run_.message}" if run_.exception else error
     said = said[:160].encode("unicode_escape").decode()
+    if run_.exception and run_.innermost_frame() != run_.project_frame():
+        said += f" (raised at {run_.innermost_frame()})"
     return (
         f"seed {case.seed_number} case {case.index}: {case.seed.format}/{case.seed.name} "
         f"[{case.label[:60]}] `frenet {command}` -> {said}"
     )
 
 
-def minimise(runner: Runner, outcome: Outcome, scratch: Path, budget: int = 40) -> bytes:
-    """Shrink the mutant by deleting halves, then quarters… while the signature stays.
+def footprint(case: Case) -> int:
+    """Bytes the case's input takes on disk (a bag directory: all its members)."""
+    seed = case.seed
+    if seed.member is None:
+        return len(case.mutant)
+    others = sum(p.stat().st_size for p in seed.path.iterdir() if p.name != seed.member)
+    return len(case.mutant) + others
+
+
+def minimise(
+    runner: Runner, outcome: Outcome, scratch: Path, budget: int = 60
+) -> tuple[bytes, list[str]]:
+    """Shrink a finding while its signature stays the same.
+
+    Deletes halves of the mutant, then quarters, eighths… (of its lines, for text); in a
+    bag directory, also cuts each other member to nothing.
 
     Args:
         runner: Runs the candidates.
         outcome: The finding.
         scratch: Working directory.
-        budget: Most executions to spend.
+        budget: Most executions to spend on the mutant.
 
     Returns:
-        The smallest mutant found with the same signature.
+        The smallest mutant found and the members that could be emptied.
     """
+
+    def same(candidate: bytes, emptied: list[str]) -> bool:
+        again = execute(runner, outcome.case, scratch, candidate, emptied)
+        return again.signature == outcome.signature
+
+    # text is cut at line ends (a cut line is a different error), other files anywhere
     data = outcome.case.mutant
-    chunk = len(data) // 2
+    text = outcome.case.seed.kind in TEXT_KINDS
+    units = data.splitlines(keepends=True) if text else [data[i : i + 1] for i in range(len(data))]
+    chunk = len(units) // 2
     tries = 0
-    while chunk >= 16 and tries < budget:
+    while chunk >= (1 if text else 16) and tries < budget:
         start = 0
-        while start < len(data) and tries < budget:
-            candidate = data[:start] + data[start + chunk :]
+        while start < len(units) and tries < budget:
+            candidate = units[:start] + units[start + chunk :]
             tries += 1
-            if execute(runner, outcome.case, scratch, candidate).signature == outcome.signature:
-                data = candidate
+            if same(b"".join(candidate), []):
+                units = candidate
             else:
                 start += chunk
         chunk //= 2
-    return data
+    data = b"".join(units)
+    emptied: list[str] = []
+    seed = outcome.case.seed
+    if seed.member is not None:
+        for other in sorted(p.name for p in seed.path.iterdir() if p.name != seed.member):
+            if same(data, [*emptied, other]):
+                emptied.append(other)
+    return data, emptied
 
 
 def _size(path: Path) -> int:
@@ -304,8 +371,8 @@ def load_manifest() -> list[dict[str, str | list[str]]]:
     return entries
 
 
-def save(outcome: Outcome, mutant: bytes) -> Path | None:
-    """Add a finding to the regression set; None when its site is there already or no room.
+def save(outcome: Outcome, mutant: bytes, emptied: Sequence[str] = ()) -> Path | None:
+    """Add a finding to the regression set; None when its site is there already or too big.
 
     The file goes to ``tests/data/hostile/<format>/<short name>`` (a bag directory is
     copied whole) and ``cases.json`` gets its command and what it did when found.
@@ -327,8 +394,8 @@ def save(outcome: Outcome, mutant: bytes) -> Path | None:
     total = _size(HOSTILE)
     scratch = folder / f".{name}.tmp"
     scratch.mkdir()
-    laid_out = materialise(case.seed, mutant, scratch)
-    if total + _size(laid_out) > MAX_HOSTILE_BYTES:
+    laid_out = materialise(case.seed, mutant, scratch, emptied)
+    if _size(laid_out) > MAX_INPUT_BYTES or total + _size(laid_out) > MAX_HOSTILE_BYTES:
         shutil.rmtree(scratch)
         return None
     laid_out.rename(target)

@@ -26,8 +26,9 @@ from ingest.writers import write_mcap, write_mcap_foxglove, write_ros1_bag, writ
 REPO = Path(__file__).resolve().parents[2]
 SAMPLES = REPO / "sample_data"
 
-#: Commands (argv templates) per kind of input; ``{input}`` is the mutant, ``{csv}`` a
-#: small recording as CSV next to it.
+#: Commands (argv templates) per kind of input; ``{input}`` is the mutant, ``{csv}`` the
+#: small recording of :func:`recording` as CSV and ``{track}`` its track, both written next
+#: to the input, and ``{samples}`` the folder of the bundled samples.
 RECORDING_COMMANDS = (
     ("analyze", "{input}", "-q"),
     ("inspect", "{input}"),
@@ -116,6 +117,12 @@ def recording() -> Recording:
     return Recording.of(*bodies, track=track)
 
 
+def write_motion_track(path: Path) -> Path:
+    """Write the track of :func:`recording` as a track file; return it."""
+    save_track(_track(), path)
+    return path
+
+
 def write_motion_csv(path: Path) -> Path:
     """Write :func:`recording` as CSV (positions and masses: one set of columns); return it."""
     rec = recording()
@@ -156,7 +163,7 @@ def _centreline_csv(path: Path) -> Path:
     return path
 
 
-def _csv_commands(track: Path | str) -> tuple[tuple[str, ...], ...]:
+def _csv_commands(track: str) -> tuple[tuple[str, ...], ...]:
     """Read a CSV alone, and with the track it was recorded on."""
     return (("analyze", "{input}", "-q"), ("analyze", "{input}", "-q", "--track", str(track)))
 
@@ -224,7 +231,7 @@ def build_corpus(folder: Path, *, samples: bool = True) -> list[Seed]:
     track = _track()
     save_track(track, folder / "track.yaml")
     csv = write_motion_csv(folder / "writer.csv")
-    add("csv", "writer", csv, None, "csv", _csv_commands(folder / "track.yaml"))
+    add("csv", "writer", csv, None, "csv", _csv_commands("{track}"))
 
     save_track(track, folder / "track.json")
     save_track(get_track("seed-300m"), folder / "seed-300m.yaml")
@@ -255,16 +262,18 @@ def build_corpus(folder: Path, *, samples: bool = True) -> list[Seed]:
         add("ros2-sqlite", "sample", bag, "wheelset_ros2_bag.db3", "sqlite", RECORDING_COMMANDS)
         add("ros2-yaml", "sample", bag, "metadata.yaml", "yaml", RECORDING_COMMANDS)
         track_file = SAMPLES / "wheelset_ros_track.json"
-        for name, on in (("wheelset_ros.csv", track_file), ("wheelset_hunting.csv", "seed-300m")):
+        sample_track = "{samples}/wheelset_ros_track.json"
+        for name, on in (("wheelset_ros.csv", sample_track), ("wheelset_hunting.csv", "seed-300m")):
             add("csv", f"sample-{name[9:12]}", SAMPLES / name, None, "csv", _csv_commands(on))
         add("track", "sample", track_file, None, "json", TRACK_COMMANDS)
     return seeds
 
 
-def materialise(seed: Seed, mutant: bytes, case: Path) -> Path:
+def materialise(seed: Seed, mutant: bytes, case: Path, emptied: Iterable[str] = ()) -> Path:
     """Lay out a mutant in the empty directory ``case``; return the input path to pass.
 
-    A bag directory is copied with its mutated member replaced; a file keeps its name.
+    A bag directory is copied with its mutated member replaced and the ``emptied`` members
+    cut to nothing; a file keeps its name.
     """
     target = case / seed.path.name
     if seed.member is None:
@@ -272,4 +281,6 @@ def materialise(seed: Seed, mutant: bytes, case: Path) -> Path:
     else:
         shutil.copytree(seed.path, target)
         (target / seed.member).write_bytes(mutant)
+        for name in emptied:
+            (target / name).write_bytes(b"")
     return target
