@@ -1,0 +1,2 @@
+# Parameters of thaault null)
+sample_rate_hz: 18446744073709551616  # [H
