@@ -44,23 +44,34 @@ wavelength λ of the oscillation of amplitude ŷ gives ``γ_e = (2π/λ)² e0 r0
 and e0 are the mean rolling radius and half the contact-point spacing at y = 0.
 
 Tables are cubic splines on a uniform grid (C² in y), kept in a process-wide cache per
-profile pair (:func:`contact_tables`).
+profile pair (:func:`contact_tables`) and on disk (:mod:`frenet.sim.cache`, folder
+``contact-tables``) under a SHA-256 key of the profiles, the table options, the material
+and the source of the modules that compute them; an entry is used only if its format
+version and key match and its grid, columns and summary have the expected shapes and
+finite values, else the tables are rebuilt and the entry rewritten.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import functools
+import hashlib
+import json
 import math
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from frenet.errors import UsageError
+from frenet.sim.cache import load_entry, store_entry
 from frenet.sim.creep import STEEL, Material, hertz_shape, kalker_coefficients
 from frenet.sim.profiles import (
+    Profile,
     RailProfile,
     WheelProfile,
     apta120_wheel,
@@ -534,6 +545,7 @@ def build_tables(
     y_max_m: float = 0.02,
     step_m: float = 1e-4,
     material: Material = STEEL,
+    cache: bool = True,
 ) -> ContactTables:
     """Compute the contact tables of a wheel profile on a rail profile (module docstring).
 
@@ -546,17 +558,168 @@ def build_tables(
         y_max_m: Largest lateral shift tabulated, in m.
         step_m: Grid step in m.
         material: Elastic constants for Hertz and Kalker.
+        cache: Load the tables (and their summary) from the disk cache if a valid entry
+            exists, else build them and store them there.
 
     Raises:
         UsageError: If the wheelset cannot stand on the rails at some shift.
     """
+    options: dict[str, Any] = {
+        "gauge_m": gauge_m,
+        "rail_inclination": rail_inclination,
+        "y_max_m": y_max_m,
+        "step_m": step_m,
+        "material": material,
+    }
+    if not cache:
+        return _compute_tables(wheel, rail, **options)
+    key = _cache_key(wheel, rail, options)
+    grid = _grid(y_max_m, step_m)
+    name = f"{wheel.name} on {rail.name}"
+    entry = load_entry(_CACHE_KIND, key)
+    if entry is not None:
+        loaded = _from_entry(entry, key, grid, name, gauge_m, math.atan(rail_inclination))
+        if loaded is not None:
+            return loaded
+    tables = _compute_tables(wheel, rail, **options)
+    store_entry(_CACHE_KIND, key, _to_entry(tables, key))
+    return tables
+
+
+# -- the disk cache ----------------------------------------------------------------------
+
+_CACHE_KIND = "contact-tables"
+#: Version of the entry layout (bump when the stored arrays change meaning).
+_CACHE_FORMAT = 1
+#: Modules whose source determines the tables' numbers.
+_SOURCE_MODULES = ("frenet.sim.contact", "frenet.sim.profiles", "frenet.sim.creep")
+
+
+def _describe(value: Any) -> Any:
+    """Return a JSON-able, exact description of a profile, material or number."""
+    if isinstance(value, Profile):
+        return [_describe(piece) for piece in value.pieces]
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        fields = {f.name: _describe(getattr(value, f.name)) for f in dataclasses.fields(value)}
+        return {"type": type(value).__name__, **fields}
+    if isinstance(value, float | int) and not isinstance(value, bool):
+        return float(value).hex()
+    return repr(value)
+
+
+@functools.cache
+def _source_digest() -> str:
+    """SHA-256 of the source files of :data:`_SOURCE_MODULES` (empty parts if unreadable)."""
+    digest = hashlib.sha256()
+    for module_name in _SOURCE_MODULES:
+        try:
+            digest.update(Path(sys.modules[module_name].__file__ or "").read_bytes())
+        except (KeyError, OSError):
+            digest.update(module_name.encode())
+    return digest.hexdigest()
+
+
+def _cache_key(wheel: WheelProfile, rail: RailProfile, options: dict[str, Any]) -> str:
+    """Return the hex SHA-256 key of a table build (profiles, options, code, format)."""
+    description = {
+        "format": _CACHE_FORMAT,
+        "source": _source_digest(),
+        "wheel": _describe(wheel),
+        "rail": _describe(rail),
+        "options": {name: _describe(value) for name, value in options.items()},
+    }
+    text = json.dumps(description, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _to_entry(tables: ContactTables, key: str) -> dict[str, NDArray[np.generic]]:
+    """Return the arrays stored for ``tables``: grid, values (ncol, n) and summary."""
+    summary = tables.summary()
+    numbers = {name: value for name, value in summary.items() if name != "name"}
+    return {
+        "format": np.array(_CACHE_FORMAT),
+        "key": np.array(key),
+        "columns": np.array(COLUMN_ORDER),
+        "y_m": tables.y_m,
+        "values": np.vstack([tables.values[name] for name in COLUMN_ORDER]),
+        "summary_names": np.array(list(numbers)),
+        "summary_values": np.array(list(numbers.values()), dtype=np.float64),
+    }
+
+
+def _from_entry(
+    entry: dict[str, NDArray[np.generic]],
+    key: str,
+    grid: FloatArray,
+    name: str,
+    gauge_m: float,
+    inclination: float,
+) -> ContactTables | None:
+    """Return the tables of a cache entry, or None unless every check passes."""
+    try:
+        values = entry["values"]
+        names = [str(item) for item in entry["summary_names"].tolist()]
+        numbers = entry["summary_values"]
+        valid = (
+            entry["format"].shape == ()
+            and int(entry["format"]) == _CACHE_FORMAT
+            and str(entry["key"]) == key
+            and tuple(str(c) for c in entry["columns"].tolist()) == COLUMN_ORDER
+            and entry["y_m"].dtype == np.float64
+            and np.array_equal(entry["y_m"], grid)
+            and values.dtype == np.float64
+            and values.shape == (len(COLUMN_ORDER), len(grid))
+            and bool(np.isfinite(values).all())
+            and numbers.dtype == np.float64
+            and numbers.shape == (len(names),)
+            and set(_SUMMARY_NAMES) <= set(names)
+            and all(n in _SUMMARY_NAMES or n.startswith("equivalent_conicity_") for n in names)
+            and not bool(np.isnan(numbers).any())
+        )
+    except (KeyError, TypeError, ValueError):
+        return None
+    if not valid:
+        return None
+    tables = ContactTables(
+        name=name,
+        y_m=grid,
+        values=dict(zip(COLUMN_ORDER, np.array(values), strict=True)),
+        gauge_m=gauge_m,
+        rail_inclination_rad=inclination,
+    )
+    summary = {"name": name, **dict(zip(names, numbers.tolist(), strict=True))}
+    # The cached properties take the stored numbers (computed from these same tables).
+    object.__setattr__(tables, "_summary", summary)
+    object.__setattr__(tables, "flangeway_clearance_m", summary["flangeway_clearance_m"])
+    return tables
+
+
+_SUMMARY_NAMES = ("nominal_radius_m", "semi_spacing_m", "flangeway_clearance_m", "y_max_m")
+
+
+def _grid(y_max_m: float, step_m: float) -> FloatArray:
+    """Return the uniform grid of shifts, (2 count + 1,) in m, symmetric about 0."""
+    count = round(y_max_m / step_m)
+    return np.linspace(-count * step_m, count * step_m, 2 * count + 1)
+
+
+def _compute_tables(
+    wheel: WheelProfile,
+    rail: RailProfile,
+    *,
+    gauge_m: float,
+    rail_inclination: float,
+    y_max_m: float,
+    step_m: float,
+    material: Material,
+) -> ContactTables:
+    """Compute the tables (:func:`build_tables` without the disk cache)."""
     from scipy.optimize import brentq
 
     inclination = math.atan(rail_inclination)
     placement = _place_left_rail(rail, gauge_m, inclination)
     side = _Side(wheel, rail, placement)
-    count = round(y_max_m / step_m)
-    grid = np.linspace(-count * step_m, count * step_m, 2 * count + 1)
+    grid = _grid(y_max_m, step_m)
     rows: dict[str, list[float]] = {}
     curvatures: dict[str, list[float]] = {}
     roll, height = 0.0, side.r0
