@@ -6,10 +6,16 @@ and forces on exact derivatives, the track columns (chainage, offsets, bank, tra
 angle of attack, velocity angle) and the per-wheel contact channels (flange force, tread
 normal force, Y/Q) from closed forms, so every series of the recording, and every tab of its
 layout, is present. Building the results is not timed; ``save_rrd`` (logging, ranges,
-blueprint, flush, atomic move) is.
+blueprint, flush, fsync and atomic move) is.
 
-Reported: wall time, file size, rows per entity kind, and what was decimated. ``--full``
-also times a recording with every sample of every series (no envelope) for comparison.
+Beside it, in the same process and alternating with it, the minimal ``send_columns`` of the
+same rows: the temporal columns ``save_rrd`` wrote (read back from its file, untimed), sent
+as they are to a new ``.rrd`` file with one ``send_columns`` per entity path, then flushed;
+no statics, blueprint, fsync or move. The fsync of that file is timed on its own and said.
+
+Reported: the medians (and spread) of ``--rounds`` alternating runs of each and their
+ratio, file size, rows per entity kind, and what was decimated. ``--full`` also times a
+recording with every sample of every series (no envelope) for comparison.
 
 ``--live`` measures the live logger's cost in a synthetic integration loop (a 3-body,
 18-state RK4 step of a damped oscillator chain per iteration, about 50 µs): the loop's wall
@@ -17,12 +23,14 @@ time bare, with :class:`frenet.rerun_bridge.LiveLogger` throttled (30 Hz, 10 % b
 ``.rrd`` file and to a gRPC server on the loopback (standing in for a viewer), and
 unthrottled (every step logged) for contrast.
 
-Run: ``python benchmarks/rerun.py [--samples 1000000] [--full] [--live]``
+Run: ``python benchmarks/rerun.py [--samples 1000000] [--rounds 5] [--full] [--live]``
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import statistics
 import sys
 import tempfile
 import time
@@ -123,6 +131,134 @@ def build(samples: int) -> BenchResults:
         for index, name in enumerate(names)
     }
     return BenchResults(frames, pd.DataFrame({"body": names}), {}, {})
+
+
+@dataclass(frozen=True, eq=False)
+class EntityColumns:
+    """The temporal rows of one entity path as read back: its timelines and components.
+
+    Attributes:
+        path: Entity path.
+        time_ns: The ``time`` timeline, (R,) timedelta64[ns].
+        distance_m: The ``distance_m`` timeline, (R,) int64.
+        kind: ``"scalars"``, ``"points"`` or ``"arrows"``.
+        data: Scalars (R,); positions (R, 3); or vectors and origins (3R, 3) each.
+    """
+
+    path: str
+    time_ns: np.ndarray
+    distance_m: np.ndarray
+    kind: str
+    data: tuple[np.ndarray, ...]
+
+
+def read_columns(path: Path) -> list[EntityColumns]:
+    """The temporal columns of a recording, one entry per entity path, in file order."""
+    import pyarrow as pa
+    from rerun.chunk import RrdReader
+
+    batches: dict[str, list[pa.RecordBatch]] = {}
+    for chunk in RrdReader(path).stream():
+        if not chunk.is_static:
+            batches.setdefault(chunk.entity_path, []).append(chunk.to_record_batch())
+    found = []
+    for entity, parts in batches.items():
+        table = pa.Table.from_batches(parts).combine_chunks()
+
+        def values(name: str, width: int, table: pa.Table = table) -> np.ndarray:
+            flat = pa.concat_arrays(table.column(name).chunks).flatten()
+            if width > 1:
+                flat = flat.flatten()
+            array = np.asarray(flat.to_numpy(zero_copy_only=False))
+            return array.reshape(-1, width) if width > 1 else array
+
+        names = set(table.column_names)
+        if "Scalars:scalars" in names:
+            kind, data = "scalars", (values("Scalars:scalars", 1),)
+        elif "Points3D:positions" in names:
+            kind, data = "points", (values("Points3D:positions", 3),)
+        else:
+            vectors, origins = values("Arrows3D:vectors", 3), values("Arrows3D:origins", 3)
+            kind, data = "arrows", (vectors, origins)
+        found.append(
+            EntityColumns(
+                entity,
+                table.column("time").to_numpy(),
+                table.column("distance_m").to_numpy(),
+                kind,
+                data,
+            )
+        )
+    return found
+
+
+def send_minimal(columns: list[EntityColumns], path: Path) -> float:
+    """Send ``columns`` to a new ``.rrd`` file with one ``send_columns`` each; wall time in s."""
+    import rerun as rr
+
+    start = time.perf_counter()
+    recording = rr.RecordingStream("frenet-benchmark")
+    recording.save(path)
+    for entity in columns:
+        indexes = [
+            rr.TimeColumn("time", duration=entity.time_ns),
+            rr.TimeColumn("distance_m", sequence=entity.distance_m),
+        ]
+        if entity.kind == "scalars":
+            data: Any = rr.Scalars.columns(scalars=entity.data[0])
+        elif entity.kind == "points":
+            data = rr.Points3D.columns(positions=entity.data[0])
+        else:
+            data = rr.Arrows3D.columns(vectors=entity.data[0], origins=entity.data[1])
+            data = data.partition(np.full(len(entity.time_ns), 3))
+        recording.send_columns(entity.path, indexes=indexes, columns=data)
+    recording.flush()
+    recording.disconnect()
+    return time.perf_counter() - start
+
+
+def fsync_s(path: Path) -> float:
+    """Time the fsync of a written file, in s."""
+    start = time.perf_counter()
+    descriptor = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(descriptor)
+    finally:
+        os.close(descriptor)
+    return time.perf_counter() - start
+
+
+def _spread(values: list[float]) -> str:
+    return f"{statistics.median(values):.3f} s (min {min(values):.3f}, max {max(values):.3f})"
+
+
+def compare(results: BenchResults, directory: Path, rounds: int) -> None:
+    """Alternate ``save_rrd`` and the minimal ``send_columns`` of the same rows; print medians."""
+    options = RerunOptions()
+    reference = directory / "reference.rrd"
+    save_rrd(results, reference, options=options, progress=False)
+    columns = read_columns(reference)
+    reference.unlink()
+    saved: list[float] = []
+    minimal: list[float] = []
+    synced: list[float] = []
+    for round_ in range(rounds):
+        path = directory / f"save_{round_}.rrd"
+        start = time.perf_counter()
+        save_rrd(results, path, options=options, progress=False)
+        saved.append(time.perf_counter() - start)
+        path.unlink()
+        path = directory / f"minimal_{round_}.rrd"
+        minimal.append(send_minimal(columns, path))
+        synced.append(fsync_s(path))
+        path.unlink()
+    ratio = statistics.median(saved) / statistics.median(minimal)
+    rows = sum(len(entity.time_ns) for entity in columns)
+    print(f"save_rrd, {rounds} rounds alternating with the minimal send_columns:")
+    print(f"  save_rrd:             {_spread(saved)}")
+    print(f"  minimal send_columns: {_spread(minimal)} ({len(columns)} entities, {rows} rows)")
+    print(f"  ratio of medians:     {ratio:.2f}")
+    print(f"  (fsync of the minimal file, not in it: {_spread(synced)})")
 
 
 def run(results: BenchResults, options: RerunOptions, directory: Path, label: str) -> None:
@@ -229,6 +365,9 @@ def main() -> None:
     parser.add_argument("--live", action="store_true", help="measure the live logger's cost")
     parser.add_argument("--steps", type=int, default=40_000, help="live loop steps")
     parser.add_argument("--repeats", type=int, default=5, help="live runs per case (best kept)")
+    parser.add_argument(
+        "--rounds", type=int, default=5, help="alternating runs of save_rrd and its baseline"
+    )
     args = parser.parse_args()
     if args.live:
         with tempfile.TemporaryDirectory() as folder:
@@ -237,6 +376,7 @@ def main() -> None:
     results = build(args.samples)
     print(f"built 3 bodies x {args.samples} samples in {time.perf_counter() - start:.1f} s")
     with tempfile.TemporaryDirectory() as folder:
+        compare(results, Path(folder), args.rounds)
         run(results, RerunOptions(), Path(folder), "default")
         if args.full:
             run(results, RerunOptions(max_series_rows=None), Path(folder), "full")
