@@ -87,8 +87,8 @@ def frenet_forces(
         0.0,
         np.where(known, frame.speed**2 * frame.curvature_signed, frame.accel_normal),
     )
-    normal = np.nan_to_num(frame.normal)
-    centrifugal_accel = -centripetal[:, None] * normal  # outward: −a_n
+    centrifugal = np.nan_to_num(frame.normal)  # becomes −a_n (outward), then the force
+    centrifugal *= -centripetal[:, None]
     # g·n_s with g = (0, 0, −g): equals g cosθ sinφ.
     gravity_accel = -gravity_mps2 * frame.normal[:, 2]
     unbalanced = centripetal - gravity_accel
@@ -111,7 +111,7 @@ def frenet_forces(
 
     scale = np.nan if mass_kg is None else float(mass_kg)
     return FrenetForces(
-        centrifugal=scale * centrifugal_accel,
+        centrifugal=np.multiply(scale, centrifugal, out=centrifugal),
         centrifugal_magnitude=scale * np.abs(centripetal),
         gravity_motion_plane=scale * gravity_accel,
         unbalanced_accel=unbalanced,
