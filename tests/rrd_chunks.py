@@ -1,7 +1,11 @@
-"""Reading Rerun recordings (``.rrd``) back in tests, with the SDK's reader."""
+"""Reading Rerun recordings (``.rrd``) back in tests, with the SDK's reader.
+
+Also a straightforward reference of the series envelope, for comparing the bridge with.
+"""
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
@@ -89,3 +93,29 @@ def _corner(value: Any) -> str | None:
     from rerun.blueprint.components import Corner2D
 
     return None if value is None else Corner2D(value).name
+
+
+def reference_envelope(values: np.ndarray, max_rows: int | None) -> np.ndarray:
+    """The series envelope's indices, computed the straightforward way (whole padded table).
+
+    Buckets of ``ceil(N / (max_rows // 2))`` consecutive samples keep the samples of their
+    first finite minimum and maximum (NaN and infinities left out; the first sample when
+    the bucket has no finite value); at most ``max_rows`` samples keep all.
+    """
+    series = np.asarray(values, dtype=np.float64)
+    count = len(series)
+    if max_rows is None or count <= max_rows:
+        return np.arange(count)
+    bucket = math.ceil(count / (max_rows // 2))
+    buckets = math.ceil(count / bucket)
+    padded = np.full(buckets * bucket, series[-1])  # the last value moves no extreme
+    padded[:count] = series
+    table = padded.reshape(buckets, bucket)
+    finite = np.isfinite(table)
+    lowest = np.where(finite, table, np.inf).argmin(axis=1)
+    highest = np.where(finite, table, -np.inf).argmax(axis=1)
+    starts = np.arange(buckets) * bucket
+    keep = np.zeros(buckets * bucket, dtype=bool)
+    keep[np.minimum(starts + lowest, count - 1)] = True
+    keep[np.minimum(starts + highest, count - 1)] = True
+    return np.flatnonzero(keep[:count])

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 from collections.abc import Mapping
@@ -42,11 +43,12 @@ from frenet.rerun_bridge._layout import (
     IntArray,
     Range,
     RerunOptions,
+    Rgb,
     _body_colour,
     _body_colour_name,
     _entity_part,
     contact_columns,
-    envelope_indices,
+    envelope,
     results_blueprint,
     stride_for,
 )
@@ -186,43 +188,52 @@ def _distance_m(frame: pd.DataFrame) -> FloatArray:
 
 @dataclass(frozen=True, eq=False)
 class _Timelines:
-    """The timelines of one body, (N,) each.
+    """The timelines of one body.
 
     Attributes:
-        time_ns: Time in ns since the earliest body's first sample.
-        distance_m: The body's own distance (chainage) in whole metres: the series' index.
-        scene_distance_m: The first body's distance at the same instant, in whole metres:
-            the 3D entities' index, so that the bodies keep their places in the scene.
+        time_ns: Time in ns since the earliest body's first sample, (N,).
+        distance_m: The body's own distance (chainage) in whole metres: the series' index,
+            (N,).
+        seconds: Time in s since the earliest body's first sample, (N,).
+        leader: The first body's (time in s, distance in m), strictly increasing in time:
+            the 3D entities are indexed by its distance at the same instant, in whole
+            metres, so that the bodies keep their places in the scene. None indexes them
+            by the body's own distance.
     """
 
     time_ns: NDArray[np.int64]
     distance_m: NDArray[np.int64]
-    scene_distance_m: NDArray[np.int64]
+    seconds: FloatArray
+    leader: tuple[FloatArray, FloatArray] | None
 
-    def columns(self, rows: IntArray | slice | None = None, *, scene: bool = False) -> list[Any]:
+    def columns(self, rows: IntArray, *, scene: bool = False) -> list[Any]:
+        """The ``time`` and ``distance_m`` columns on ``rows`` (the 3D entities' if ``scene``)."""
         import rerun as rr
 
-        index = slice(None) if rows is None else rows
-        distance = self.scene_distance_m if scene else self.distance_m
+        if scene and self.leader is not None:
+            # Interpolated on the rows alone: the same values as on every sample.
+            at = np.interp(self.seconds[rows], self.leader[0], self.leader[1])
+            distance = np.round(at).astype(np.int64)
+        else:
+            distance = self.distance_m[rows]
         return [
-            rr.TimeColumn(TIME_TIMELINE, duration=self.time_ns[index].astype("timedelta64[ns]")),
-            rr.TimeColumn(DISTANCE_TIMELINE, sequence=distance[index]),
+            rr.TimeColumn(TIME_TIMELINE, duration=self.time_ns[rows].view("timedelta64[ns]")),
+            rr.TimeColumn(DISTANCE_TIMELINE, sequence=distance),
         ]
 
 
 def _timelines(
-    frame: pd.DataFrame, offset_s: float, leader: tuple[FloatArray, FloatArray] | None
+    seconds: FloatArray, distance: FloatArray, leader: tuple[FloatArray, FloatArray] | None
 ) -> _Timelines:
-    """Timelines of a body; ``leader`` is the first body's (time in s, distance in m)."""
-    seconds = np.asarray(frame["time_s"], dtype=np.float64) + offset_s
-    distance = _distance_m(frame)
-    scene = distance
-    if leader is not None and len(leader[0]) > 1 and bool(np.all(np.diff(leader[0]) > 0)):
-        scene = np.interp(seconds, leader[0], leader[1])
+    """Timelines of a body from its time in s and distance in m, (N,) each.
+
+    ``leader``: see :attr:`_Timelines.leader`.
+    """
     return _Timelines(
         np.round(seconds * 1e9).astype(np.int64),
         np.round(distance).astype(np.int64),
-        np.round(scene).astype(np.int64),
+        seconds,
+        leader,
     )
 
 
@@ -411,8 +422,8 @@ def _log_scene(
     strides: dict[str, int] = {}
 
     strides["strip"] = stride_for(count, options.max_strip_points)
-    strip = _positions(frame, body, slice(None, None, strides["strip"]))
-    strip = strip[np.isfinite(strip).all(axis=1)]
+    every = _positions(frame, body, slice(None, None, strides["strip"]))
+    strip = every[np.isfinite(every).all(axis=1)]
     recording.log(
         f"{root}/trajectory",
         rr.LineStrips3D([strip], colors=[colour], labels=[body], show_labels=False, radii=0.02),
@@ -422,6 +433,8 @@ def _log_scene(
 
     strides["position"] = stride_for(count, options.max_position_rows)
     rows = np.arange(0, count, strides["position"])
+    if strides["position"] != strides["strip"]:
+        every = _positions(frame, body, slice(None, None, strides["position"]))
     recording.log(
         f"{root}/position",
         rr.Points3D.from_fields(colors=[colour], radii=0.15, labels=[body], show_labels=False),
@@ -430,7 +443,7 @@ def _log_scene(
     recording.send_columns(
         f"{root}/position",
         indexes=timelines.columns(rows, scene=True),
-        columns=rr.Points3D.columns(positions=_positions(frame, body, rows)),
+        columns=rr.Points3D.columns(positions=every),
     )
     paths.append(f"/{root}/position")
 
@@ -482,6 +495,14 @@ def _nominal(values: FloatArray) -> float:
     return float(round(median)) if abs(median) > NOMINAL_OFFSET_MM else 0.0
 
 
+@functools.lru_cache(maxsize=256)
+def _series_style(label: str, colour: Rgb) -> Any:
+    """The static line style of a series: its legend label and colour."""
+    import rerun as rr
+
+    return rr.SeriesLines(names=label, colors=[colour])
+
+
 def _log_series(
     recording: Any,
     body: str,
@@ -499,42 +520,56 @@ def _log_series(
 
     flags = flags_of(frame)
     hides = {bits: untrusted(flags, bits) for bits in (PLANE_FLAGS, TANGENT_FLAGS)}
+    masks = {bits: hidden for bits, hidden in hides.items() if hidden.any()}
     part = _entity_part(body)
     logged: dict[str, int] = {}
     ranges: dict[str, Range] = {}
     previews: dict[str, tuple[FloatArray, FloatArray]] = {}
     thin = slice(None, None, stride_for(len(frame), PREVIEW_SAMPLES))
     distance = timelines.distance_m[thin].astype(np.float64)
+    # Series often share their rows (all samples, or every bucket's first when
+    # constant): their time columns are built once.
+    indexes: list[tuple[IntArray, list[Any]]] = []
+
+    def index_columns(rows: IntArray) -> list[Any]:
+        for seen, columns in indexes:
+            if len(seen) == len(rows) and np.array_equal(seen, rows):
+                return columns
+        indexes.append((rows, timelines.columns(rows)))
+        return indexes[-1][1]
+
     for plot in SERIES_PLOTS:
         ceiling = None if plot.ceiling is None else float(getattr(options, plot.ceiling))
         for spec in plot.series:
             values = spec.source(frame)
             if values is None:
                 continue
-            if spec.mask:
-                values = np.where(hides[spec.mask], np.nan, values)
+            if spec.mask in masks:
+                values = np.where(masks[spec.mask], np.nan, values)
             if ceiling is not None:
                 values = np.minimum(values, ceiling)
-            if not np.isfinite(values).any():
-                continue
             label = spec.label
+            # Nonzero only with finite values, which stay finite when shifted.
             nominal = _nominal(values) if spec.nominal else 0.0
             if nominal:
                 values = values - nominal
                 label += f" {'−' if nominal > 0 else '+'} {abs(nominal):g} mm"
+            rows, finite = envelope(values, options.max_series_rows)
+            if not (finite or nominal):
+                continue
             path = f"series/{part}/{plot.name}/{spec.name}"
-            rows = envelope_indices(values, options.max_series_rows)
-            recording.log(path, rr.SeriesLines(names=label, colors=[spec.colour]), static=True)
+            recording.log(path, _series_style(label, spec.colour), static=True)
             recording.send_columns(
                 path,
-                indexes=timelines.columns(rows),
+                indexes=index_columns(rows),
                 columns=rr.Scalars.columns(scalars=values[rows]),
             )
             logged[f"/{path}"] = len(rows)
             extent = robust_range([values])
             if extent is not None:
                 ranges[f"/{path}"] = extent
-            previews[f"/{path}"] = (distance, values[thin])
+            # A copy: the values may be the frame's own column.
+            previews[f"/{path}"] = (distance, values[thin].copy())
     hidden = hides[PLANE_FLAGS]
     phi = f"/series/{part}/{FLAGGED_PLOT}/phi"
     if phi in logged and hidden.any():
@@ -669,16 +704,19 @@ def log_results(
     decimation: dict[str, BodyDecimation] = {}
     ranges: dict[str, Range] = {}
     previews: dict[str, tuple[FloatArray, FloatArray]] = {}
+    # The first body's time and distance, when its time strictly increases; it indexes
+    # itself by its own distance (interpolating at its own samples gives the same).
     leader: tuple[FloatArray, FloatArray] | None = None
     with progress_bar("Rerun", total=len(results.frames), enabled=progress) as advance:
         for index, (body, frame) in enumerate(results.frames.items()):
             if "time_s" not in frame.columns:
                 raise DataError(f"results of body {body!r} lack the time_s column")
             frame = _with_contact_channels(results, body, frame)
-            if leader is None:
-                seconds = np.asarray(frame["time_s"], dtype=np.float64) + offsets[body]
-                leader = (seconds, _distance_m(frame))
-            timelines = _timelines(frame, offsets[body], leader)
+            seconds = np.asarray(frame["time_s"], dtype=np.float64) + offsets[body]
+            distance = _distance_m(frame)
+            timelines = _timelines(seconds, distance, leader)
+            if index == 0 and len(seconds) > 1 and bool(np.all(np.diff(seconds) > 0)):
+                leader = (seconds, distance)
             scene_paths, strides, strip = _log_scene(
                 recording, body, index, frame, timelines, options
             )

@@ -103,6 +103,8 @@ class RerunOptions:
 
 # --- time series definitions ------------------------------------------------------------
 
+#: A series' values from a results frame, (N,), or None if absent. The array may be the
+#: frame's own column: it is read, never written to.
 Source = Callable[[pd.DataFrame], "FloatArray | None"]
 
 
@@ -110,8 +112,8 @@ def _column(name: str, scale: float = 1.0) -> Source:
     def source(frame: pd.DataFrame) -> FloatArray | None:
         if name not in frame.columns:
             return None
-        values: FloatArray = scale * np.asarray(frame[name], dtype=np.float64)
-        return values
+        values: FloatArray = np.asarray(frame[name], dtype=np.float64)
+        return values if scale == 1.0 else scale * values
 
     return source
 
@@ -142,15 +144,43 @@ def _finite_radius(name: str) -> Source:
         values = _column(name)(frame)
         if values is None:
             return None
-        if name.endswith("_1pm"):
-            magnitude = np.abs(values)
-            radius = np.full(len(values), np.nan)
-            curved = magnitude > 0
-            radius[curved] = 1.0 / magnitude[curved]
-            values = radius
-        return np.where(np.isfinite(values), values, np.nan)
+        if not name.endswith("_1pm"):
+            return np.where(np.isfinite(values), values, np.nan)
+        magnitude = np.abs(values)
+        radius = np.full(len(values), np.nan)
+        np.divide(1.0, magnitude, out=radius, where=magnitude > 0)
+        radius[np.isinf(radius)] = np.nan
+        return radius
 
     return source
+
+
+def _unwrap(phase: FloatArray) -> FloatArray:
+    """``np.unwrap(phase)`` of finite phases in rad, (N,), to the bit.
+
+    The correction is a step function that changes only at steps of at least π; it is
+    evaluated there and spread over the samples, instead of at every step.
+    """
+    unwrapped = np.empty_like(phase)
+    if len(phase) < 2:
+        unwrapped[:] = phase
+        return unwrapped
+    # np.unwrap's constants and operations, on the jumps only.
+    period = 2 * math.pi
+    high = period / 2
+    low = -high
+    step = np.diff(phase)
+    jumps = np.flatnonzero(np.abs(step) >= high)
+    jump = step[jumps]
+    wrapped = np.mod(jump - low, period) + low
+    wrapped[(wrapped == low) & (jump > 0)] = high
+    levels = np.concatenate(([0.0], np.cumsum(wrapped - jump)))
+    lengths = np.diff(np.concatenate(([0], jumps, [len(step)])))
+    unwrapped[0] = phase[0]
+    # Adding the zero correction too, as np.unwrap does (it turns -0.0 into 0.0).
+    correction = np.repeat(levels, lengths) if len(jumps) else 0.0
+    np.add(phase[1:], correction, out=unwrapped[1:])
+    return unwrapped
 
 
 def _unwrapped_degrees(name: str) -> Source:
@@ -159,9 +189,12 @@ def _unwrapped_degrees(name: str) -> Source:
         if values is None:
             return None
         finite = np.isfinite(values)
-        values = values.copy()
-        values[finite] = np.unwrap(values[finite])
-        degrees: FloatArray = np.degrees(values)
+        if finite.all():
+            unwrapped = _unwrap(values)
+        else:
+            unwrapped = values.copy()
+            unwrapped[finite] = _unwrap(values[finite])
+        degrees: FloatArray = np.degrees(unwrapped, out=unwrapped)
         return degrees
 
     return source
@@ -437,8 +470,9 @@ def envelope_indices(values: ArrayLike, max_rows: int | None) -> IntArray:
     """Return the sample indices that keep a series' envelope within ``max_rows`` rows.
 
     The series is cut into buckets of consecutive samples; each bucket keeps the samples
-    of its minimum and its maximum (NaN ignored; an all-NaN bucket keeps its first
-    sample). Series of at most ``max_rows`` samples keep every sample.
+    of its minimum and its maximum (NaN and infinities ignored; a bucket without a finite
+    value keeps its first sample). Series of at most ``max_rows`` samples keep every
+    sample.
 
     Args:
         values: The series, (N,).
@@ -447,27 +481,71 @@ def envelope_indices(values: ArrayLike, max_rows: int | None) -> IntArray:
     Returns:
         Increasing indices into ``values``, (M,) with M ≤ max_rows.
     """
-    series = np.asarray(values, dtype=np.float64)
+    return envelope(np.asarray(values, dtype=np.float64), max_rows)[0]
+
+
+def envelope(series: FloatArray, max_rows: int | None) -> tuple[IntArray, bool]:
+    """:func:`envelope_indices` of a series, and whether it has a finite value.
+
+    One argmin and one argmax over the whole buckets, read in place (none for a constant
+    series). Where either lands on NaN or ±inf the bucket holds a non-finite value: only
+    those buckets, and the last partial one, are searched again without their non-finite
+    values.
+
+    Args:
+        series: The series, (N,).
+        max_rows: Most indices to return (≥ 2), or None for all.
+
+    Returns:
+        The indices, (M,), and whether any value of the series is finite.
+    """
     count = len(series)
     if max_rows is None or count <= max_rows:
-        return np.arange(count)
+        return np.arange(count), bool(np.isfinite(series).any())
     bucket = math.ceil(count / (max_rows // 2))
-    buckets = math.ceil(count / bucket)
-    # Pad with the last value: it cannot move a bucket's extremes to another value.
-    padded = np.full(buckets * bucket, series[-1])
-    padded[:count] = series
-    table = padded.reshape(buckets, bucket)
-    if np.isfinite(series).all():
-        lowest, highest = table.argmin(axis=1), table.argmax(axis=1)
+    whole = count // bucket
+    table = series[: whole * bucket].reshape(whole, bucket)
+    # min and max propagate NaN and reach ±inf: both finite only if every value is.
+    least, most = series.min(), series.max()
+    if least == most and math.isfinite(least):  # constant: each bucket keeps its first
+        return np.arange(0, count, bucket), True
+    starts = np.arange(whole) * bucket
+    lowest, highest = starts + table.argmin(axis=1), starts + table.argmax(axis=1)
+    if math.isfinite(least) and math.isfinite(most):
+        kept = np.ones(whole, dtype=bool)
     else:
-        finite = np.isfinite(table)
-        lowest = np.where(finite, table, np.inf).argmin(axis=1)
-        highest = np.where(finite, table, -np.inf).argmax(axis=1)
-    starts = np.arange(buckets) * bucket
-    keep = np.zeros(buckets * bucket, dtype=bool)
-    keep[np.minimum(starts + lowest, count - 1)] = True
-    keep[np.minimum(starts + highest, count - 1)] = True
-    return np.flatnonzero(keep[:count])
+        kept = np.isfinite(series.take(lowest)) & np.isfinite(series.take(highest))
+    finite = bool(kept.any())
+    redo = np.flatnonzero(~kept)
+    if len(redo):
+        low, high, found = _finite_extremes(table[redo])
+        lowest[redo], highest[redo] = starts[redo] + low, starts[redo] + high
+        finite = finite or found
+    if whole * bucket < count:
+        low, high, found = _finite_extremes(series[None, whole * bucket :])
+        lowest = np.append(lowest, whole * bucket + low)
+        highest = np.append(highest, whole * bucket + high)
+        finite = finite or found
+    pairs = np.empty(2 * len(lowest), dtype=np.intp)
+    pairs[0::2], pairs[1::2] = np.minimum(lowest, highest), np.maximum(lowest, highest)
+    single = lowest == highest  # one sample holds both: kept once
+    if single.any():
+        keep = np.ones(len(pairs), dtype=bool)
+        keep[1::2] = ~single
+        pairs = pairs[keep]
+    return pairs, finite
+
+
+def _finite_extremes(table: FloatArray) -> tuple[IntArray, IntArray, bool]:
+    """Per row of ``table`` (B, K), the index of its finite minimum and maximum (0 if none).
+
+    Returns:
+        The indices of the minima and the maxima, (B,) each, and whether any value is finite.
+    """
+    finite = np.isfinite(table)
+    lowest = np.where(finite, table, np.inf).argmin(axis=1)
+    highest = np.where(finite, table, -np.inf).argmax(axis=1)
+    return lowest, highest, bool(finite.any())
 
 
 # --- entity names and blueprint ---------------------------------------------------------

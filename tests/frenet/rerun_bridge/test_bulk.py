@@ -14,10 +14,19 @@ import rerun as rr
 from analytic_curves import circle
 from inspection_data import seed_results
 from rerun.chunk import RrdReader
-from rrd_chunks import column, read_blueprint, read_chunks, rows, scalars, views
+from rrd_chunks import (
+    column,
+    read_blueprint,
+    read_chunks,
+    reference_envelope,
+    rows,
+    scalars,
+    views,
+)
 
 from frenet import __version__
 from frenet.analysis import Results, analyze
+from frenet.display import PLANE_FLAGS, TANGENT_FLAGS, untrusted
 from frenet.errors import UsageError
 from frenet.rerun_bridge import (
     DISTANCE_TIMELINE,
@@ -354,6 +363,100 @@ def test_clipping_masking_and_robust_ranges(tmp_path: Path, results: Any) -> Non
     assert f"frenet-toolkit {__version__}" in info
     assert f"at most {ceiling:g} m" in info
     assert "equal and opposite" in info
+
+
+def test_series_and_scene_rows_match_a_straightforward_reference(
+    tmp_path: Path, results: Any
+) -> None:
+    """Rows, values and timelines read back equal those computed sample by sample."""
+    rng = np.random.default_rng(3)
+    changes: dict[str, dict[str, Any]] = {}
+    for index, (body, frame) in enumerate(results.frames.items()):
+        count = len(frame)
+        flags = np.zeros(count, dtype=np.int64)
+        flags[rng.choice(count, 40, replace=False)] = rng.choice([1, 2, 4, 64], 40)
+        turning = frame["psi_rad"].to_numpy() + np.linspace(0.0, 40.0, count)
+        psi = np.angle(np.exp(1j * turning))  # wrapped: jumps to unwrap
+        psi[rng.choice(count, 20, replace=False)] = np.nan
+        phi = frame["phi_rad"].to_numpy().copy()
+        phi[100:160] = np.nan  # whole buckets without a finite value
+        phi[[5, 6]] = [np.inf, -np.inf]
+        curvature = frame["track_curvature_1pm"].to_numpy().copy()
+        curvature[:30] = 0.0
+        radius = frame["radius_m"].to_numpy().copy()
+        radius[200:210] = np.inf
+        radius[300] = 9e9
+        changes[body] = {
+            "flags": flags,
+            "psi_rad": psi,
+            "phi_rad": phi,
+            "track_curvature_1pm": curvature,
+            "radius_m": radius,
+            # The rear body off the front body's samples: its scene index is interpolated.
+            "time_s": frame["time_s"].to_numpy() + 0.013 * index,
+            # The front body rides 0.8 m to the left: drawn about its median.
+            "lateral_offset_m": frame["lateral_offset_m"].to_numpy() + (0.8 if index == 0 else 0),
+        }
+    changed = with_columns(results, **changes)
+    options = RerunOptions(max_series_rows=60, max_position_rows=300)
+    path = tmp_path / "reference.rrd"
+    save_rrd(changed, path, options=options, progress=False)
+    chunks = read_chunks(path)
+
+    front = changed.frames["wheelset_front"]
+    for body, frame in changed.frames.items():
+        flags = frame["flags"].to_numpy()
+        plane, tangent = untrusted(flags, PLANE_FLAGS), untrusted(flags, TANGENT_FLAGS)
+        psi = frame["psi_rad"].to_numpy()
+        unwrapped = psi.copy()
+        unwrapped[np.isfinite(psi)] = np.unwrap(psi[np.isfinite(psi)])
+        with np.errstate(divide="ignore"):
+            track_radius = 1.0 / np.abs(frame["track_curvature_1pm"].to_numpy())
+        radius = frame["radius_m"].to_numpy()
+        lateral = 1e3 * frame["lateral_offset_m"].to_numpy()
+        median = np.median(lateral[np.isfinite(lateral)])
+        nominal = float(round(median)) if abs(median) > 100.0 else 0.0
+        expected = {
+            "bank_deg/phi": np.where(plane, np.nan, np.degrees(frame["phi_rad"].to_numpy())),
+            "heading_deg/psi": np.where(tangent, np.nan, np.degrees(unwrapped)),
+            "curvature_1pm/frenet": np.where(
+                tangent, np.nan, frame["curvature_signed_1pm"].to_numpy()
+            ),
+            "radius_m/frenet": np.minimum(
+                np.where(tangent | ~np.isfinite(radius), np.nan, radius),
+                options.radius_ceiling_m,
+            ),
+            "radius_m/track": np.minimum(
+                np.where(np.isfinite(track_radius), track_radius, np.nan),
+                options.radius_ceiling_m,
+            ),
+            "offset_lateral_mm/lateral": lateral - nominal,
+            "centrifugal_N/track": np.abs(frame["track_centrifugal_force_N"].to_numpy()),
+            "balance_speed_mps/speed": np.minimum(
+                frame["forward_speed_mps"].to_numpy(), options.balance_speed_ceiling_mps
+            ),
+        }
+        seconds = frame["time_s"].to_numpy()
+        time_ns = np.round(seconds * 1e9).astype(np.int64)
+        distance = np.round(frame["s_track_m"].to_numpy()).astype(np.int64)
+        for name, values in expected.items():
+            logged = chunks[f"/series/{body}/{name}"]
+            picked = reference_envelope(values, options.max_series_rows)
+            np.testing.assert_array_equal(scalars(logged), values[picked], err_msg=name)
+            times = [t.value for t in column(logged, TIME_TIMELINE)]
+            np.testing.assert_array_equal(times, time_ns[picked], err_msg=name)
+            np.testing.assert_array_equal(column(logged, DISTANCE_TIMELINE), distance[picked])
+        # The position on the front body's distance at the same instant, stored as float32.
+        position = chunks[f"/world/bodies/{body}/position"]
+        picked = np.arange(0, len(frame), math.ceil(len(frame) / options.max_position_rows))
+        scene = np.interp(seconds, front["time_s"].to_numpy(), front["s_track_m"].to_numpy())
+        np.testing.assert_array_equal(
+            column(position, DISTANCE_TIMELINE), np.round(scene).astype(np.int64)[picked]
+        )
+        stored = np.array([value[0] for value in column(position, "Points3D:positions")])
+        np.testing.assert_array_equal(
+            stored, frame[["x_m", "y_m", "z_m"]].to_numpy()[picked].astype(np.float32)
+        )
 
 
 def test_side_frame_offsets_are_drawn_about_their_median(tmp_path: Path, results: Any) -> None:

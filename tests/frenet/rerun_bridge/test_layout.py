@@ -7,10 +7,11 @@ from typing import Any
 
 import numpy as np
 import pytest
+from rrd_chunks import reference_envelope
 
 from frenet.errors import UsageError
 from frenet.rerun_bridge import RerunOptions, envelope_indices, results_blueprint
-from frenet.rerun_bridge._layout import compare_groups, legend_corner
+from frenet.rerun_bridge._layout import _unwrap, compare_groups, envelope, legend_corner
 
 
 def test_envelope_keeps_extremes_and_bounds_rows() -> None:
@@ -26,6 +27,58 @@ def test_envelope_keeps_extremes_and_bounds_rows() -> None:
     np.testing.assert_array_equal(envelope_indices(values[:500], 1000), np.arange(500))
     np.testing.assert_array_equal(envelope_indices(values, None), np.arange(len(values)))
     assert len(envelope_indices(np.full(1000, np.nan), 10)) == 5  # first sample of each bucket
+
+
+def test_envelope_matches_the_straightforward_reference() -> None:
+    rng = np.random.default_rng(11)
+    for trial in range(300):
+        count = int(rng.integers(2, 400))
+        max_rows = int(rng.integers(2, 60))
+        kind = trial % 5
+        if kind == 0:  # smooth with noise
+            values = np.cumsum(rng.normal(size=count))
+        elif kind == 1:  # few distinct values: ties everywhere
+            values = rng.integers(-2, 3, size=count).astype(np.float64)
+        elif kind == 2:  # constant, with a zero of either sign
+            values = np.full(count, float(rng.choice([0.0, -0.0, 3.5])))
+            values[:: max(1, count // 7)] *= -1.0
+        else:  # NaN, ±inf and runs of them, whole buckets included
+            values = rng.normal(size=count)
+            for bad in (np.nan, np.inf, -np.inf):
+                values[rng.random(count) < 0.05 * kind] = bad
+            start = int(rng.integers(0, count))
+            values[start : start + int(rng.integers(0, 40))] = np.nan
+            if trial % 7 == 0:
+                values[-1] = np.nan
+        expected = reference_envelope(values, max_rows)
+        picked, finite = envelope(values, max_rows)
+        np.testing.assert_array_equal(picked, expected, err_msg=f"trial {trial}")
+        np.testing.assert_array_equal(envelope_indices(values, max_rows), expected)
+        assert finite == bool(np.isfinite(values).any())
+    for values in (np.full(50, np.nan), np.full(50, np.inf), np.full(53, -np.inf)):
+        picked, finite = envelope(values, 10)
+        np.testing.assert_array_equal(picked, reference_envelope(values, 10))
+        assert not finite
+    picked, finite = envelope(np.full(57, 2.0), 10)  # constant: each bucket's first sample
+    np.testing.assert_array_equal(picked, reference_envelope(np.full(57, 2.0), 10))
+    np.testing.assert_array_equal(picked, np.arange(0, 57, 12))
+    assert finite
+
+
+def test_unwrap_is_numpys_to_the_bit() -> None:
+    rng = np.random.default_rng(5)
+    turning = np.cumsum(rng.normal(0.0, 0.8, size=5_000))
+    cases = [
+        np.angle(np.exp(1j * turning)),  # wrapped into (−π, π]: many jumps
+        turning,  # no jumps at all
+        np.array([0.0, np.pi, 0.0, -np.pi, 0.0, 2 * np.pi, -0.0, -0.0]),  # steps of exactly π
+        np.array([-0.0, -0.0, 1.0]),
+        np.array([1.25]),
+        np.array([]),
+    ]
+    for phase in cases:
+        expected = np.unwrap(phase)
+        assert np.array_equal(_unwrap(phase).view(np.int64), expected.view(np.int64))
 
 
 def test_options_are_checked() -> None:
