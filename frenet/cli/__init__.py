@@ -117,6 +117,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         except FrenetError as exc:  # DataError and the rest: bad data
             print(f"frenet: error: {exc}", file=sys.stderr)
             return EXIT_DATA
+        except MemoryError:
+            print(
+                "frenet: error: out of memory; analyse fewer bodies or topics at a time "
+                "(--body, --topic), or a shorter stretch of the log",
+                file=sys.stderr,
+            )
+            return EXIT_DATA
         except KeyboardInterrupt:
             print("frenet: interrupted; no output was written", file=sys.stderr)
             return EXIT_INTERRUPTED

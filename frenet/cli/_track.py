@@ -9,7 +9,11 @@ from typing import Any
 from frenet.cli._common import EXIT_OK, check_output
 from frenet.errors import UsageError
 
-__all__ = ["add_track"]
+__all__ = ["MAX_TABLE_ROWS", "MIN_STEP_M", "add_track"]
+
+#: The smallest table spacing, m, and the most rows a table may have (about 1 GB as CSV).
+MIN_STEP_M = 1e-3
+MAX_TABLE_ROWS = 1e7
 
 
 def _run_track(args: argparse.Namespace) -> int:
@@ -19,10 +23,19 @@ def _run_track(args: argparse.Namespace) -> int:
     from frenet.fileio import TABLE_SUFFIXES, write_table
     from frenet.track import get_track
 
-    if not (args.step > 0):
-        raise UsageError(f"--step must be a positive number of metres, got {args.step!r}")
+    if not (MIN_STEP_M <= args.step < float("inf")):
+        raise UsageError(
+            f"--step must be a number of metres of at least {MIN_STEP_M}, got {args.step!r}"
+        )
     check_output(args.out, "--out", TABLE_SUFFIXES)
     track = get_track(args.track)
+    rows = track.length / args.step
+    if rows > MAX_TABLE_ROWS:
+        raise UsageError(
+            f"--step {args.step:g} m over {track.length:g} m gives {rows:.3g} rows; at most "
+            f"{MAX_TABLE_ROWS:g} are written (choose a step of at least "
+            f"{track.length / MAX_TABLE_ROWS:.3g} m)"
+        )
     s = np.append(np.arange(0.0, track.length, args.step), track.length)
     state = track.evaluate(s)
     table = pd.DataFrame(

@@ -1,4 +1,4 @@
-"""The ``frenet`` command as a whole: version, usage errors, exit statuses on signals."""
+"""The ``frenet`` command as a whole: version, usage errors, signals, running out of memory."""
 
 from __future__ import annotations
 
@@ -6,8 +6,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+import pandas as pd
 import pytest
-from cli_run import frenet_cli, write_circle_csv
+from cli_run import assert_one_line_error, frenet_cli, write_circle_csv
 
 
 @pytest.mark.parametrize(
@@ -54,3 +56,26 @@ def test_a_signal_mid_run_leaves_no_output_and_no_temporary(
     assert "Traceback" not in stderr
     assert stderr.strip().splitlines()[-1].startswith("frenet: ")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_out_of_memory_is_one_line_and_status_1(tmp_path: Path) -> None:
+    t = np.arange(2_000_000) * 1e-3
+    source = tmp_path / "long.csv"
+    pd.DataFrame({"time_s": t, "x_m": 10 * t, "y_m": np.sin(t), "z_m": 0.0}).to_csv(
+        source, index=False
+    )
+    script = (
+        "import resource, sys\n"
+        "from frenet.cli import main\n"
+        "import frenet.analysis, ingest.csv, scipy.signal\n"
+        "resource.setrlimit(resource.RLIMIT_AS, (1200 * 2**20, resource.RLIM_INFINITY))\n"
+        "raise SystemExit(main(['analyze', sys.argv[1], '-q']))\n"
+    )
+    result = subprocess.run(
+        [sys.executable, "-c", script, str(source)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
+    assert_one_line_error(result, 1, "out of memory")

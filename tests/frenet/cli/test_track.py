@@ -26,3 +26,11 @@ def test_track_verb_prints_sections_and_exports_table(tmp_path: Path) -> None:
 
 def test_track_verb_unknown_track_is_usage_error() -> None:
     assert_one_line_error(frenet_cli("track", "nowhere-9km"), 2, "nowhere-9km")
+
+
+def test_track_step_is_bounded_before_any_table_is_built(tmp_path: Path) -> None:
+    tiny = frenet_cli("track", "seed-300m", "--step", "1e-9", "--out", tmp_path / "t.csv")
+    assert_one_line_error(tiny, 2, "--step must be a number of metres of at least 0.001")
+    assert not (tmp_path / "t.csv").exists()
+    nan = frenet_cli("track", "seed-300m", "--step", "nan")
+    assert_one_line_error(nan, 2, "--step")
