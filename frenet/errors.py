@@ -50,3 +50,14 @@ def shorten(value: object, limit: int = 80) -> str:
     text = _SHORT.repr(value)
     text = "".join(c if c.isprintable() else f"\\x{ord(c):02x}" for c in text)
     return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
+def printable(text: str, limit: int = 60) -> str:
+    """Return ``text`` for an error message: control characters escaped, at most ``limit`` long.
+
+    Args:
+        text: A cell, column name or other text read from an input.
+        limit: The longest result, in characters.
+    """
+    escaped = "".join(c if c.isprintable() else f"\\x{ord(c):02x}" for c in text[: limit + 1])
+    return escaped if len(escaped) <= limit and len(text) <= limit else escaped[: limit - 1] + "…"

@@ -47,6 +47,7 @@ absolute start times and bit-identical ``t`` and positions.
 from __future__ import annotations
 
 import csv
+import math
 import re
 import warnings
 from collections.abc import Callable, Iterator, Mapping
@@ -57,7 +58,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from frenet.errors import DataError, DataWarning, UsageError
+from frenet.errors import DataError, DataWarning, UsageError, printable
 from frenet.fileio import atomic_path
 from frenet.trajectory import Recording, Trajectory
 from ingest.timebase import regularize_time
@@ -344,6 +345,23 @@ def _read(
         raise DataError(f"{source.path}: not a UTF-8 text file") from None
 
 
+def _listing(header: list[Any], most: int = 20) -> str:
+    """The header's column names for a message, printable, the first ``most`` of them."""
+    names = [printable(str(name).strip(), 40) for name in header[:most]]
+    more = f", … ({len(header) - most} more)" if len(header) > most else ""
+    return ", ".join(names) + more
+
+
+def _to_float(value: Any) -> float:
+    """``float(value)``, NaN where it is not a number (huge integers give ±inf)."""
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return math.nan
+    except OverflowError:
+        return math.inf if str(value).strip()[:1] != "-" else -math.inf
+
+
 def _resolve_columns(path: Path, header: list[Any], mapping: Mapping[str, str]) -> dict[str, Any]:
     """Map canonical names to the file's header names (as pandas holds them).
 
@@ -354,7 +372,7 @@ def _resolve_columns(path: Path, header: list[Any], mapping: Mapping[str, str]) 
     by_name: dict[str, list[Any]] = {}
     for name in header:
         by_name.setdefault(str(name).strip().lower(), []).append(name)
-    listing = ", ".join(str(name).strip() for name in header)
+    listing = _listing(header)
     claimed: set[Any] = set()
     columns: dict[str, Any] = {}
     for key, wanted in mapping.items():
@@ -363,7 +381,8 @@ def _resolve_columns(path: Path, header: list[Any], mapping: Mapping[str, str]) 
         if len(found) != 1:
             problem = "no column" if not found else "several columns named"
             raise DataError(
-                f'{path}: {problem} "{wanted}" (given for {key} in columns); columns are: {listing}'
+                f'{path}: {problem} "{printable(wanted)}" (given for {key} in columns); '
+                f"columns are: {listing}"
             )
         columns[key] = found[0]
         claimed.add(found[0])
@@ -375,7 +394,7 @@ def _resolve_columns(path: Path, header: list[Any], mapping: Mapping[str, str]) 
             name for alias in aliases for name in by_name.get(alias, []) if name not in claimed
         ]
         if len(matches) > 1:
-            names = " and ".join(f'"{str(name).strip()}"' for name in matches)
+            names = " and ".join(f'"{printable(str(name).strip())}"' for name in matches)
             raise DataError(
                 f"{path}: columns {names} could both be {key}; "
                 f'choose one with columns={{"{key}": ...}}'
@@ -419,7 +438,8 @@ class _Table:
         """Return the DataError for one cell; ``problem`` turns the raw text into the message."""
         line, raw = self.source.cell(data_row, self.header.index(self.columns[key]))
         return DataError(
-            f'{self.source.path}: line {line}, column "{self.label(key)}"{problem(raw)}'
+            f'{self.source.path}: line {line}, column "{printable(self.label(key))}"'
+            f"{problem(printable(raw))}"
         )
 
     def number(self, key: str) -> NDArray[Any]:
@@ -436,7 +456,10 @@ class _Table:
         if series.dtype.kind == "b":  # a column of true/false only
             bad = np.ones(len(series), dtype=bool)
         else:
-            converted = pd.to_numeric(series, errors="coerce")
+            try:
+                converted = pd.to_numeric(series, errors="coerce")
+            except OverflowError:  # integers past int64 and float range: inf, refused later
+                converted = pd.Series([_to_float(value) for value in series], index=series.index)
             bad = (converted.isna() & series.notna()).to_numpy()
             if not bad.any():
                 return np.asarray(converted.to_numpy(dtype=np.float64))
@@ -540,9 +563,7 @@ def _time_values(path: Path, raw: NDArray[Any], unit: str) -> NDArray[Any]:
         # Python integers: np.abs(-2**63) overflows to a negative number.
         low, high = (int(raw.min()), int(raw.max())) if raw.size else (0, 0)
         if max(-low, high) > limit or (high - low) * per_unit > _INT64_MAX:
-            raise DataError(
-                f"{path}: time values {low} … {high} exceed the int64 nanosecond range"
-            )
+            raise DataError(f"{path}: time values {low} … {high} exceed the int64 nanosecond range")
         return raw.astype(np.int64) * per_unit
     seconds = raw.astype(np.float64)
     return seconds if unit == "s" else seconds / (TIME_UNITS["s"] // per_unit)

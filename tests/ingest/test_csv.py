@@ -593,3 +593,24 @@ def test_integer_times_beyond_int64_nanoseconds_are_refused(tmp_path: Path) -> N
     path.write_text("time_s,x_m,y_m,z_m\n" + "\n".join(rows) + "\n")
     with pytest.raises(DataError, match=r"wrap.csv: time values -9223372036854775808 … "):
         read_csv(path, time_unit="ns")
+
+
+def test_huge_integers_and_control_characters_give_short_printable_errors(tmp_path: Path) -> None:
+    huge = tmp_path / "huge.csv"
+    huge.write_text("time_s,x_m,y_m,z_m\n0,0,0,0\n1,1," + "9" * 400 + ",0\n2,2,0,0\n")
+    with pytest.raises(DataError, match=r'huge.csv: line 3, column "y_m": "9{20,}…" is not a'):
+        read_csv(huge)
+    control = tmp_path / "control.csv"
+    control.write_text("time_s,x_m,y_m,z_m\n0,0,0,0\n1,\x1b[2J\x00" + "x" * 500 + ",0,0\n")
+    with pytest.raises(DataError) as caught:
+        read_csv(control)
+    message = str(caught.value)
+    assert "\x1b" not in message
+    assert "\x00" not in message
+    assert "\\x1b[2J\\x00" in message
+    assert len(message) < 200
+    header = tmp_path / "header.csv"
+    header.write_text(",".join(f"\x00col{i}" for i in range(100)) + "\n" + ",".join("1" * 100) + "\n")
+    with pytest.raises(DataError, match=r"columns are: \\x00col0, .*\(80 more\)$") as caught:
+        read_csv(header)
+    assert "\x00" not in str(caught.value)
