@@ -610,7 +610,9 @@ def test_huge_integers_and_control_characters_give_short_printable_errors(tmp_pa
     assert "\\x1b[2J\\x00" in message
     assert len(message) < 200
     header = tmp_path / "header.csv"
-    header.write_text(",".join(f"\x00col{i}" for i in range(100)) + "\n" + ",".join("1" * 100) + "\n")
+    header.write_text(
+        ",".join(f"\x00col{i}" for i in range(100)) + "\n" + ",".join("1" * 100) + "\n"
+    )
     with pytest.raises(DataError, match=r"columns are: \\x00col0, .*\(80 more\)$") as caught:
         read_csv(header)
     assert "\x00" not in str(caught.value)
