@@ -773,8 +773,9 @@ def analyze(
     if track_model is not None:
         _warn_without_orientation(recording)
     bodies = {body.name: analyze_body(body, options, track_model) for body in recording}
-    frames = {name: body.to_frame() for name, body in bodies.items()}
+    # The summary's temporaries are freed before the tables take their memory.
     summary = pd.DataFrame([body.summary() for body in bodies.values()])
+    frames = {name: body.to_frame() for name, body in bodies.items()}
     tables: dict[str, pd.DataFrame] = {}
     if track_model is not None:
         from frenet import summaries
