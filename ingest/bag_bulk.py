@@ -11,11 +11,13 @@ or none) and the headers of its message records are read vectorised. Messages co
 out in the order rosbags yields them (by log time, ties in connection then file
 order), so the results are identical to the per-message path.
 
-ROS 2 sqlite3 (:func:`sqlite_batches`): one query per storage file and topic,
-``ORDER BY timestamp, rowid`` as rosbags orders them, fetched in batches that each
-become one buffer. The file is opened read-only and immutable (``mode=ro``,
-``immutable=1``, as rosbags does), so it is never written, and no ``-wal`` or
-``-shm`` file appears beside it.
+ROS 2 sqlite3 (:class:`SqliteStorage`): one query per batch of a topic's rows, in
+row order, whose result is the batch as one buffer (the rows' data concatenated
+by sqlite, ``group_concat``) with their lengths and timestamps; Python touches no
+row. The caller puts the rows in rosbags' order (by timestamp, ties by row id).
+The file is opened read-only and immutable (``mode=ro``, ``immutable=1``, as
+rosbags does), so it is never written, and no ``-wal`` or ``-shm`` file appears
+beside it.
 
 Sizes read from a file are checked against the file before anything is allocated;
 a corrupt record is a :class:`~frenet.errors.DataError` naming the file and the
@@ -41,7 +43,7 @@ from numpy.typing import NDArray
 from frenet.errors import DataError, shorten
 from ingest.cdr_fast import windows
 
-__all__ = ["Ros1Bag", "reason", "sqlite_batches", "sqlite_spans"]
+__all__ = ["Ros1Bag", "SqliteStorage", "reason"]
 
 IntArray = NDArray[np.int64]
 ByteArray = NDArray[np.uint8]
@@ -50,8 +52,11 @@ MAGIC = b"#ROSBAG V2.0\n"
 _OP_MESSAGE, _OP_BAG_HEADER, _OP_INDEX, _OP_CHUNK, _OP_CHUNK_INFO, _OP_CONNECTION = 2, 3, 4, 5, 6, 7
 _NS_PER_S = 1_000_000_000
 _COMPRESSIONS = ("none", "bz2", "lz4")
-#: Rows fetched from sqlite per batch: bounds the buffer of one batch.
-SQLITE_BATCH = 65536
+#: Bytes of message data read from sqlite per batch (the first batch's rows set the
+#: number of rows of the next ones): bounds the buffers of one batch.
+SQLITE_BATCH_BYTES = 8 << 20
+#: Rows of the first sqlite batch, and the most rows of any.
+SQLITE_FIRST_ROWS, SQLITE_MAX_ROWS = 4096, 65536
 _INDEX_ENTRY = np.dtype([("sec", "<u4"), ("nsec", "<u4"), ("offset", "<u4")])
 
 
@@ -255,8 +260,8 @@ class Ros1Bag:
             raise _CorruptError("expected the bag header record", header.at)
         if header.text("encryptor", ""):
             raise DataError(
-                f"{self.path}: cannot open bag (encryption {header.text('encryptor')!r} "
-                f"is not supported)"
+                f"{self.path}: cannot open bag (encryption "
+                f"{shorten(header.text('encryptor'), 40)} is not supported)"
             )
         index_at = header.uint("index_pos", 8)
         connection_count = header.uint("conn_count", 4)
@@ -589,12 +594,6 @@ def _message_record(buf: ByteArray, at: int, conn: int, log_ns: int) -> tuple[in
 # ---------------------------------------------------------------- ROS 2 sqlite3
 
 
-def _connect(path: Path) -> sqlite3.Connection:
-    """Open a sqlite3 file read-only and immutable: the file is never written."""
-    uri = f"file:{quote(str(path.absolute()))}?mode=ro&immutable=1"
-    return sqlite3.connect(uri, uri=True)
-
-
 def _sqlite_error(path: Path, topic: str | None, exc: BaseException) -> DataError:
     place = f"{path}, topic {topic}" if topic is not None else str(path)
     if isinstance(exc, MemoryError):
@@ -602,107 +601,149 @@ def _sqlite_error(path: Path, topic: str | None, exc: BaseException) -> DataErro
     return DataError(f"{place}: cannot read the sqlite3 storage ({reason(exc)})")
 
 
-def sqlite_batches(
-    path: Path, topic_ids: Sequence[int], topic: str, *, batch: int = SQLITE_BATCH
-) -> Iterator[tuple[ByteArray, IntArray, IntArray, IntArray]]:
-    """Yield the messages of the given sqlite topic ids, in batches of one buffer each.
+@dataclass
+class SqliteStorage:
+    """One sqlite3 storage file of a ROS 2 bag, opened read-only and immutable.
 
-    Messages come in rosbags' order: by timestamp, ties by row id.
+    Built by :meth:`open`. Use as a context manager.
 
-    Args:
+    Attributes:
         path: The ``.db3`` file.
-        topic_ids: Ids in its ``topics`` table.
-        topic: Topic name, for error messages.
-        batch: Rows per batch.
-
-    Yields:
-        ``(buf, starts, lengths, log_ns)``: the batch's message bytes joined, and per
-        message the byte offset and length of its data in ``buf`` and its
-        timestamp in ns.
-
-    Raises:
-        DataError: If the file is corrupt or a row is not a message (one line
-            naming the file and topic).
+        database: The connection.
+        utf8: Whether the database's text encoding is UTF-8 (as rosbag2 writes it):
+            the bulk query concatenates message bytes as text, which only UTF-8
+            leaves untouched.
     """
-    ids = list(dict.fromkeys(int(i) for i in topic_ids))
-    if not ids:
-        return
-    query = (
-        "SELECT data, timestamp FROM messages "
-        f"WHERE topic_id IN ({','.join('?' * len(ids))}) ORDER BY timestamp, rowid"
-    )
-    read = 0
-    try:
-        database = _connect(path)
-    except (sqlite3.Error, MemoryError) as exc:
-        raise _sqlite_error(path, topic, exc) from None
-    try:
-        cursor = database.execute(query, ids)
-        while True:
-            rows = cursor.fetchmany(batch)
-            if not rows:
-                break
-            blobs = [row[0] for row in rows]  # faster than zip(*rows)
-            stamps = [row[1] for row in rows]
-            try:
-                buf = np.frombuffer(b"".join(blobs), dtype=np.uint8)
-            except TypeError:
-                row = next(i for i, b in enumerate(blobs) if not isinstance(b, bytes))
-                raise DataError(
-                    f"{path}, topic {topic}: message {read + row} holds no bytes "
-                    f"({type(blobs[row]).__name__} instead)"
-                ) from None
-            log_ns = np.array(stamps)
-            if log_ns.dtype != np.int64:
-                row = next(i for i, s in enumerate(stamps) if type(s) is not int)
-                raise DataError(
-                    f"{path}, topic {topic}: message {read + row} has timestamp "
-                    f"{shorten(stamps[row])}, not an integer"
-                )
-            lengths = np.fromiter(map(len, blobs), dtype=np.int64, count=len(blobs))
-            starts = np.zeros(len(blobs), np.int64)
-            np.cumsum(lengths[:-1], out=starts[1:])
-            read += len(blobs)
-            yield buf, starts, lengths, log_ns
-    except (sqlite3.Error, MemoryError) as exc:
-        raise _sqlite_error(path, topic, exc) from None
-    finally:
-        database.close()
 
+    path: Path
+    database: sqlite3.Connection
+    utf8: bool
 
-def sqlite_spans(path: Path, names: Mapping[int, str]) -> dict[int, tuple[int, int]]:
-    """Return the (first, last) timestamp in ns of each topic id with messages.
+    @classmethod
+    def open(cls, path: Path) -> SqliteStorage:
+        """Open ``path``.
 
-    The pass reads every row, so damaged pages are found; rows whose data is not
-    bytes or whose timestamp is not an integer are refused.
-
-    Args:
-        path: The ``.db3`` file.
-        names: Topic name by topic id, for error messages.
-
-    Raises:
-        DataError: If the file is corrupt.
-    """
-    try:
-        database = _connect(path)
+        Raises:
+            DataError: If it is not a readable sqlite3 file.
+        """
+        uri = f"file:{quote(str(path.absolute()))}?mode=ro&immutable=1"
         try:
-            rows = database.execute(
+            database = sqlite3.connect(uri, uri=True)
+        except (sqlite3.Error, MemoryError) as exc:
+            raise _sqlite_error(path, None, exc) from None
+        try:
+            (encoding,) = database.execute("PRAGMA encoding").fetchone()
+        except (sqlite3.Error, MemoryError) as exc:
+            database.close()
+            raise _sqlite_error(path, None, exc) from None
+        return cls(path, database, encoding == "UTF-8")
+
+    def close(self) -> None:
+        """Close the connection."""
+        self.database.close()
+
+    def __enter__(self) -> SqliteStorage:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def batches(
+        self, topic_ids: Sequence[int], topic: str, *, rows: int | None = None
+    ) -> Iterator[tuple[ByteArray, IntArray, IntArray, IntArray]]:
+        """Yield the messages of the given topic ids in row order, in batches.
+
+        A batch holds about :data:`SQLITE_BATCH_BYTES` of message data.
+
+        Args:
+            topic_ids: Ids in the file's ``topics`` table.
+            topic: Topic name, for error messages.
+            rows: Rows per batch, instead of sizing batches by their bytes.
+
+        Yields:
+            ``(buf, starts, lengths, log_ns)``: the batch's message bytes joined, and
+            per message the byte offset and length of its data in ``buf`` and its
+            timestamp in ns.
+
+        Raises:
+            DataError: If the file is corrupt or a row is not a message (one line
+                naming the file and topic).
+        """
+        ids = list(dict.fromkeys(int(i) for i in topic_ids))
+        if not ids:
+            return
+        # One row per batch: the count, the last row id (where the next batch starts),
+        # then the data, lengths and timestamps of the batch's rows in row order, as
+        # text. A row whose data is not a blob makes a message that does not parse;
+        # a timestamp that is not an integer, or NULL, makes the texts disagree.
+        query = (
+            "SELECT count(*), max(row), CAST(group_concat(data, '') AS BLOB), "
+            "group_concat(length(data)), group_concat(timestamp) "
+            "FROM (SELECT rowid AS row, data, timestamp FROM messages "
+            f"WHERE rowid > ? AND topic_id IN ({','.join('?' * len(ids))}) "
+            "ORDER BY rowid LIMIT ?)"
+        )
+        last = -(2**63)
+        read = 0
+        where = f"{self.path}, topic {topic}"
+        batch = rows or SQLITE_FIRST_ROWS
+        while True:
+            try:
+                found = self.database.execute(query, (last, *ids, batch)).fetchone()
+            except (sqlite3.Error, MemoryError) as exc:
+                raise _sqlite_error(self.path, topic, exc) from None
+            count, last, blob, lengths_text, stamps_text = found
+            if not count:
+                return
+            span = f"messages {read} to {read + count - 1}"
+            try:
+                lengths = np.fromstring(lengths_text or "", dtype=np.int64, sep=",")
+                log_ns = np.fromstring(stamps_text or "", dtype=np.int64, sep=",")
+            except ValueError:
+                raise DataError(
+                    f"{where}: {span} are corrupt (a timestamp is not an integer)"
+                ) from None
+            if not (len(lengths) == len(log_ns) == count and int(lengths.sum()) == len(blob)):
+                raise DataError(f"{where}: {span} are corrupt (a message or timestamp is NULL)")
+            starts = np.zeros(count, np.int64)
+            np.cumsum(lengths[:-1], out=starts[1:])
+            read += count
+            if rows is None:
+                per_row = max(len(blob) // count, 1)
+                batch = min(max(SQLITE_BATCH_BYTES // per_row, 1), SQLITE_MAX_ROWS)
+            yield np.frombuffer(blob, dtype=np.uint8), starts, lengths, log_ns
+
+    def spans(self, names: Mapping[int, str]) -> dict[int, tuple[int, int]]:
+        """Return the (first, last) timestamp in ns of each topic id with messages.
+
+        The pass reads every row, so damaged pages are found; rows whose data is
+        not bytes or whose timestamp is not an integer are refused.
+
+        Args:
+            names: Topic name by topic id, for error messages.
+
+        Raises:
+            DataError: If the file is corrupt.
+        """
+        try:
+            rows = self.database.execute(
                 "SELECT topic_id, MIN(timestamp), MAX(timestamp), "
                 "SUM(typeof(data) != 'blob'), SUM(typeof(timestamp) != 'integer') "
                 "FROM messages GROUP BY topic_id"
             ).fetchall()
-        finally:
-            database.close()
-    except (sqlite3.Error, MemoryError) as exc:
-        raise _sqlite_error(path, None, exc) from None
-    spans = {}
-    for topic_id, low, high, not_bytes, not_stamps in rows:
-        place = f"{path}, topic {names.get(topic_id, shorten(topic_id))}"
-        if not_bytes:
-            raise DataError(f"{place}: {not_bytes} messages hold no bytes")
-        if not_stamps or type(topic_id) is not int:
-            raise DataError(
-                f"{place}: {not_stamps} messages have a timestamp that is not an integer"
+        except (sqlite3.Error, MemoryError) as exc:
+            raise _sqlite_error(self.path, None, exc) from None
+        spans = {}
+        for topic_id, low, high, not_bytes, not_stamps in rows:
+            name = names.get(topic_id)
+            place = f"{self.path}, " + (
+                f"topic {name}" if name is not None else f"topic id {shorten(topic_id)}"
             )
-        spans[topic_id] = (low, high)
-    return spans
+            if not_bytes:
+                raise DataError(f"{place}: {not_bytes} messages hold no bytes")
+            if not_stamps or type(topic_id) is not int:
+                raise DataError(
+                    f"{place}: {not_stamps} messages have a timestamp that is not an integer"
+                )
+            spans[topic_id] = (low, high)
+        return spans

@@ -13,7 +13,8 @@ message bytes (:mod:`ingest.cdr_fast`), which come in blocks rather than one by 
 
 * ROS 1: from the bag's own chunk and index layer (:class:`ingest.bag_bulk.Ros1Bag`),
   each chunk decompressed once; rosbags is not needed to read them;
-* ROS 2 sqlite3: one query per storage file and topic (:func:`ingest.bag_bulk.sqlite_batches`);
+* ROS 2 sqlite3: one query per batch of a topic's rows, whose result is the batch
+  as one buffer (:class:`ingest.bag_bulk.SqliteStorage`);
 * ROS 2 MCAP storage: the MCAP chunk layer of :mod:`ingest.mcap`.
 
 ROS 2 bags are opened with rosbags' ``AnyReader`` (topics, message definitions,
@@ -36,16 +37,18 @@ chunk or byte offset where they are known.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from frenet.errors import DataError, shorten
 from frenet.trajectory import Recording
-from ingest.bag_bulk import Ros1Bag, reason, sqlite_batches, sqlite_spans
+from ingest.bag_bulk import Ros1Bag, SqliteStorage, reason
 from ingest.cdr_fast import LAYOUTS, Columns, ColumnsBuilder, Layout, concat_columns, decode_bulk
 from ingest.messages import TopicInfo, assemble_recording, extract_columns, normalize_type
 from ingest.metadata import BAG_TOPIC, FrenetMetadata, from_json_text
@@ -121,6 +124,11 @@ def _same_connection(stored: Any, wanted: Any) -> bool:
     )
 
 
+def _rows(columns: Columns, order: NDArray[np.intp]) -> Columns:
+    """The rows of one-row-per-message columns in another order, renumbering the messages."""
+    return dataclasses.replace(columns.take(order), message=np.arange(len(order), dtype=np.int64))
+
+
 def _widen(spans: dict[str, tuple[int, int]], topic: str, low: int, high: int) -> None:
     old = spans.get(topic)
     spans[topic] = (low, high) if old is None else (min(low, old[0]), max(high, old[1]))
@@ -157,25 +165,28 @@ class BagSource:
         self._reader: Any = None
 
     def __enter__(self) -> BagSource:
-        if self.is_ros2:
-            reader = self.reader
-            self.typestore = reader.typestore
-            self.connections = list(reader.connections)
-            self._check_connections()
-            self._add_standard_types()
-        else:
-            self.bag = Ros1Bag.open(self.path)
-            try:
+        try:
+            if self.is_ros2:
+                reader = self.reader
+                self.typestore = reader.typestore
+                self.connections = list(reader.connections)
+                self._check_connections()
+                self._add_standard_types()
+            else:
+                self.bag = Ros1Bag.open(self.path)
                 self.connections = list(self.bag.connections)
                 self.typestore = _ros1_types(self.connections, self.where)
-            except BaseException:
-                self.bag.close()
-                raise
+        except BaseException:
+            self.__exit__()
+            raise
         return self
 
     def __exit__(self, *exc: object) -> None:
         if self._reader is not None:
-            self._reader.close()
+            reader, self._reader = self._reader, None
+            # rosbags' cleanup trips over some malformed metadata.yaml; nothing is left to do.
+            with contextlib.suppress(Exception):
+                reader.close()
         if self.bag is not None:
             self.bag.close()
 
@@ -380,7 +391,8 @@ class BagSource:
         elif sqlite is not None:
             for storage in sqlite:
                 topics = {c.id: c.topic for c in storage.connections}
-                found = sqlite_spans(Path(storage.path), {i: _label(t) for i, t in topics.items()})
+                with SqliteStorage.open(Path(storage.path)) as database:
+                    found = database.spans({i: _label(t) for i, t in topics.items()})
                 for stored_id in self._storage_ids(storage, self.connections):
                     if stored_id in found:
                         _widen(spans, topics[stored_id], *found[stored_id])
@@ -502,13 +514,10 @@ class BagSource:
             placed.append(rows)
         if not placed:
             return None
-        columns = builder.build()
         order = np.concatenate(placed)
         if (order[1:] < order[:-1]).any():  # chunks overlap in time
-            columns = dataclasses.replace(
-                columns.take(np.argsort(order)), message=np.arange(len(order), dtype=np.int64)
-            )
-        return columns
+            return _rows(builder.build(), np.argsort(order))
+        return builder.build()
 
     def _sqlite_columns(
         self,
@@ -518,19 +527,32 @@ class BagSource:
         layout: Layout,
         where: str,
     ) -> Columns | None:
-        """Parse a topic of sqlite3 storage files in bulk, batch by batch, file by file."""
-        plan = [(Path(s.path), s, self._storage_ids(s, connections)) for s in storages]
-        expected = sum(c.msgcount for _, s, ids in plan for c in s.connections if c.id in ids)
-        builder = ColumnsBuilder(expected)
-        parts = 0
-        for path, _, ids in plan:
-            for buf, starts, lengths, log_ns in sqlite_batches(path, ids, _label(topic)):
-                part = decode_bulk(layout, buf, starts, lengths, log_ns, where=where)
-                if part is None:
+        """Parse a topic of sqlite3 storage files in bulk, batch by batch, file by file.
+
+        Each file's rows are put in rosbags' order, by timestamp (ties by row id);
+        files follow one another, as rosbags reads them.
+        """
+        parts = []
+        for storage in storages:
+            ids = self._storage_ids(storage, connections)
+            expected = sum(c.msgcount for c in storage.connections if c.id in ids)
+            builder = ColumnsBuilder(expected)
+            batches = 0
+            with SqliteStorage.open(Path(storage.path)) as database:
+                if not database.utf8:
                     return None
-                builder.add(part)
-                parts += 1
-        return builder.build() if parts else None
+                for buf, starts, lengths, log_ns in database.batches(ids, _label(topic)):
+                    part = decode_bulk(layout, buf, starts, lengths, log_ns, where=where)
+                    if part is None:
+                        return None
+                    builder.add(part)
+                    batches += 1
+            if batches:
+                columns = builder.build()
+                if (columns.log_ns[1:] < columns.log_ns[:-1]).any():
+                    columns = _rows(columns, np.argsort(columns.log_ns, kind="stable"))
+                parts.append(columns)
+        return concat_columns(parts) if parts else None
 
     def _mcap_columns(self, storage: Sequence[Path], topic: str, where: str) -> Columns | None:
         from ingest.mcap import McapFile, topic_columns

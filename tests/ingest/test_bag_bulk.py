@@ -9,7 +9,6 @@ from __future__ import annotations
 import hashlib
 import shutil
 import struct
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -327,21 +326,23 @@ def test_sqlite_out_of_order_with_ties_equals_rosbags(tmp_path: Path) -> None:
 
 
 def test_sqlite_bulk_reads_in_batches(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    import ingest.bag_bulk
+    from ingest.bag_bulk import SqliteStorage
 
-    path = write_sqlite(tmp_path / "bag", [("/a", "map", START_NS + np.arange(1000) * 10**7)])
+    path = write_sqlite(
+        tmp_path / "bag",
+        [("/a", "map", shuffled_stamps(1000, 8)), ("/b", "odom", shuffled_stamps(300, 9))],
+    )
+    calls: list[int] = []
+    original = SqliteStorage.batches
+
+    def counted(self: SqliteStorage, *args: Any, **keywords: Any) -> Any:
+        for batch in original(self, *args, rows=7):
+            calls.append(len(batch[1]))
+            yield batch
+
+    monkeypatch.setattr(SqliteStorage, "batches", counted)
     with BagSource(path) as source:
-        reference = source.columns("/a", fast=False)
-        calls: list[int] = []
-        original: Callable[..., Any] = ingest.bag_bulk.sqlite_batches
-
-        def counted(*args: Any, **keywords: Any) -> Any:
-            for batch in original(*args, batch=7):
-                calls.append(len(batch[1]))
-                yield batch
-
-        monkeypatch.setattr(ingest.rosbag, "sqlite_batches", counted)
-        assert_same_columns(source.columns("/a"), reference)
+        assert_same_columns(source.columns("/a"), source.columns("/a", fast=False))
     assert sum(calls) == 1000
     assert max(calls) == 7
 

@@ -281,18 +281,30 @@ def test_sqlite_truncated(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
     assert_fails_cleanly(bag, capsys)
 
 
-def test_sqlite_rows_of_the_wrong_type(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+@pytest.mark.parametrize(
+    ("update", "expected"),
+    [
+        ("data = 5", r"message \d+ is truncated"),
+        ("data = 'text'", r"message \d+ cannot be decoded"),
+        ("timestamp = 'abc'", r"messages 0 to 299 are corrupt \(a timestamp is not an integer\)"),
+        ("timestamp = 1.5", r"messages 0 to 299 are corrupt \(a timestamp is not an integer\)"),
+        ("timestamp = NULL", r"messages 0 to 299 are corrupt \(a message or timestamp is NULL\)"),
+    ],
+)
+def test_sqlite_rows_of_the_wrong_type(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], update: str, expected: str
+) -> None:
     bag = ros2_bag(tmp_path)
     with sqlite3.connect(bag / "bag.db3") as db:
-        db.execute("UPDATE messages SET data = 5 WHERE id = 3")
+        db.execute("PRAGMA ignore_check_constraints = ON")
+        db.execute("CREATE TABLE m AS SELECT * FROM messages")  # without NOT NULL
+        db.execute("DROP TABLE messages")
+        db.execute("ALTER TABLE m RENAME TO messages")
+        db.execute(f"UPDATE messages SET {update} WHERE id = 3")
     lines = assert_fails_cleanly(bag, capsys)
-    assert "holds no bytes (int instead)" in lines[0]
-
-    (tmp_path / "other").mkdir()
-    other = ros2_bag(tmp_path / "other")
-    with sqlite3.connect(other / "bag.db3") as db:
-        db.execute("UPDATE messages SET timestamp = 'abc' WHERE id = 3")
-    assert_fails_cleanly(other, capsys, "not an integer")
+    assert re.search(expected, lines[0]), lines[0]  # analyze
+    for line in lines[1:]:  # inspect: its pass over the rows checks their types
+        assert re.search(r"bag\.db3, topic /wheelset/\w+: 1 messages (hold no|have a)", line), line
 
 
 @pytest.mark.parametrize(
