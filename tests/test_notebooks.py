@@ -1,23 +1,23 @@
-"""The notebooks: stored without outputs, say what they need, and run within their budget.
+"""The notebooks: stored executed and current, say what they need, and run within their budget.
 
-Each notebook is executed by nbclient in a kernel of this interpreter (a kernel spec written
-into a temporary Jupyter path, so that no other installed "python3" kernel is picked up),
-from the ``notebooks/`` folder, with ``FRENET_NOTEBOOK_OUT`` pointing at a temporary folder
-for the files the notebooks write.
+Each notebook is executed as ``docs/make_notebooks.py`` stores it (the kernel set-up is that
+script's): by nbclient in a kernel of this interpreter (a kernel spec written into a temporary
+Jupyter path, so that no other installed "python3" kernel is picked up), from the
+``notebooks/`` folder, with ``FRENET_NOTEBOOK_OUT`` pointing at a temporary folder for the
+files the notebooks write. The stored text outputs must be those of this fresh run.
 """
 
 from __future__ import annotations
 
-import json
+import importlib.util
 import re
-import sys
 import time
 from importlib.metadata import metadata
 from pathlib import Path
+from types import ModuleType
 
 import nbformat
 import pytest
-from nbclient import NotebookClient
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = ROOT / "notebooks"
@@ -29,7 +29,7 @@ EXPECTED = (
 )
 #: The issue's budget per notebook on the CI machine (2 cores), s.
 BUDGET_S = 90.0
-KERNEL = "frenet-test-python"
+REGENERATE = "run `python docs/make_notebooks.py` and commit the notebooks"
 
 #: Packages a notebook may import or use, and the extra that installs them.
 EXTRA_OF = {
@@ -39,6 +39,31 @@ EXTRA_OF = {
 }
 #: Extras that include others.
 INCLUDES = {"all": {"plot", "parquet", "foxglove", "progress"}, "notebook": {"plot"}}
+
+#: Text that legitimately differs between two runs, and what it is compared as.
+VOLATILE = (
+    # The folder of FRENET_NOTEBOOK_OUT, a new temporary one on each run: notebooks 03 and
+    # 04 print where they wrote their files.
+    (re.compile(r"(?:/|[A-Za-z]:\\)\S*[/\\](?=[\w.-]+\.(?:rrd|parquet|csv|json)\b)"), "<OUT>/"),
+    # LiveLogger's throttle counts samples per second of wall time (notebook 04): how many
+    # went out depends on the machine's speed.
+    (re.compile(r"\b\d+ samples logged"), "<n> samples logged"),
+)
+
+
+def load_make_notebooks() -> ModuleType:
+    """Import ``docs/make_notebooks.py``, the script that stores the notebooks executed."""
+    spec = importlib.util.spec_from_file_location(
+        "make_notebooks", ROOT / "docs" / "make_notebooks.py"
+    )
+    assert spec is not None
+    assert spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+MAKE = load_make_notebooks()
 
 
 def notebook_paths() -> list[Path]:
@@ -58,18 +83,45 @@ def test_the_notebooks_are_the_documented_ones() -> None:
     assert sorted(path.stem for path in NOTEBOOKS.glob("*.ipynb")) == sorted(EXPECTED)
 
 
+def normalised(text: str) -> str:
+    """Text output with the :data:`VOLATILE` parts replaced."""
+    for pattern, replacement in VOLATILE:
+        text = pattern.sub(replacement, text)
+    return text
+
+
+def text_outputs(cell: nbformat.NotebookNode) -> list[str]:
+    """What a code cell printed (stdout) and returned (text/plain), normalised, in order."""
+    texts = []
+    for output in cell.outputs:
+        if output.output_type == "stream" and output.name == "stdout":
+            texts.append(output.text)
+        elif output.output_type == "execute_result":
+            texts.append(output.data.get("text/plain", ""))
+    return [normalised(text) for text in texts]
+
+
+def image_count(cell: nbformat.NotebookNode) -> int:
+    """How many PNG figures a code cell shows."""
+    return sum("image/png" in output.get("data", {}) for output in cell.outputs)
+
+
 @pytest.mark.parametrize("path", notebook_paths(), ids=lambda p: p.stem)
-def test_stored_valid_and_without_outputs(path: Path) -> None:
+def test_stored_valid_executed_and_without_volatile_metadata(path: Path) -> None:
     notebook = read(path)
     nbformat.validate(notebook)
     code = [cell for cell in notebook.cells if cell.cell_type == "code"]
     assert code, "a notebook without code"
+    counts = [cell.execution_count for cell in code]
+    assert counts == list(range(1, len(code) + 1)), f"not one top-to-bottom run: {REGENERATE}"
+    outputs = [output for cell in code for output in cell.outputs]
+    assert not [o for o in outputs if o.output_type == "error"], f"errors stored: {REGENERATE}"
+    assert not [o for o in outputs if o.get("name") == "stderr"], f"stderr stored: {REGENERATE}"
+    assert any(image_count(cell) for cell in code), f"no figure stored: {REGENERATE}"
     for index, cell in enumerate(notebook.cells):
-        if cell.cell_type == "code":
-            assert cell.outputs == [], f"cell {index} has outputs: clear them before committing"
-            assert cell.execution_count is None, f"cell {index} has an execution count"
         assert "execution" not in cell.metadata, f"cell {index} keeps execution timings"
-    assert set(notebook.metadata) <= {"kernelspec", "language_info"}, notebook.metadata.keys()
+    assert set(notebook.metadata) <= set(MAKE.KEPT_METADATA), notebook.metadata.keys()
+    assert "version" not in notebook.metadata.get("language_info", {}), "kernel details kept"
 
 
 @pytest.mark.parametrize("path", notebook_paths(), ids=lambda p: p.stem)
@@ -90,34 +142,22 @@ def test_first_cell_names_the_extras_it_needs(path: Path) -> None:
 
 @pytest.fixture(scope="module")
 def kernel_path(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A Jupyter data folder with a kernel spec that runs this interpreter."""
+    """A Jupyter data folder with the kernel spec of ``docs/make_notebooks.py``."""
     folder = tmp_path_factory.mktemp("jupyter")
-    spec = folder / "kernels" / KERNEL
-    spec.mkdir(parents=True)
-    argv = [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"]
-    (spec / "kernel.json").write_text(
-        json.dumps({"argv": argv, "display_name": "frenet tests", "language": "python"}),
-        encoding="utf-8",
-    )
+    MAKE.write_kernel_spec(folder)
     return folder
 
 
 @pytest.mark.parametrize("path", notebook_paths(), ids=lambda p: p.stem)
-def test_runs_top_to_bottom_within_budget(
+def test_runs_within_budget_and_matches_the_stored_outputs(
     path: Path, kernel_path: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    monkeypatch.setenv("JUPYTER_PATH", str(kernel_path))
-    monkeypatch.setenv("FRENET_NOTEBOOK_OUT", str(tmp_path))
-    monkeypatch.setenv("MPLBACKEND", "module://matplotlib_inline.backend_inline")
+    for name, value in MAKE.kernel_environment(kernel_path, tmp_path).items():
+        monkeypatch.setenv(name, value)
+    stored = read(path)
     notebook = read(path)
-    client = NotebookClient(
-        notebook,
-        timeout=BUDGET_S,
-        kernel_name=KERNEL,
-        resources={"metadata": {"path": str(NOTEBOOKS)}},
-    )
     start = time.perf_counter()
-    client.execute()
+    MAKE.client(notebook, timeout_s=BUDGET_S).execute()
     elapsed = time.perf_counter() - start
     print(f"{path.name}: {elapsed:.1f} s")
     assert elapsed < BUDGET_S
@@ -131,3 +171,11 @@ def test_runs_top_to_bottom_within_budget(
     # The notebooks wrote only into the temporary folder, never into the repository.
     assert not list(NOTEBOOKS.glob("*.rrd"))
     assert not list(NOTEBOOKS.glob("*.parquet"))
+    # The stored outputs are those of this run: text compared, figures only present.
+    assert [cell.source for cell in stored.cells] == [cell.source for cell in notebook.cells]
+    for index, (old, new) in enumerate(zip(stored.cells, notebook.cells, strict=True)):
+        if new.cell_type != "code":
+            continue
+        assert old.outputs or not new.outputs, f"cell {index} stored without outputs: {REGENERATE}"
+        assert text_outputs(old) == text_outputs(new), f"cell {index} is stale: {REGENERATE}"
+        assert image_count(old) == image_count(new), f"cell {index} figures: {REGENERATE}"
