@@ -56,6 +56,23 @@ interior one, the excess lying within about 0.2 s of the ends. On clean data (si
 output) the 7-point differences give velocity and acceleration to 1e-7 relative in the
 interior and 5e-6 at the ends.
 
+Range: every value of t, position, velocity and acceleration must lie within ±1e15 (s,
+m, m/s, m/s²), far beyond any geodetic frame; time steps must be at least 1e-9 s and the
+span of t at most 1e12 times its shortest step. Anything else is refused with a
+DataError naming the array and its first offending sample, so the arithmetic cannot
+overflow for accepted inputs. Positions with a coordinate beyond 1e7 m are differentiated
+about their mean (added back to the smoothed position; ``finite`` and ``recorded``
+return the positions as given), which keeps the rounding of the filters at the scale of
+the motion; positions within 1e7 m, those of every geodetic frame, are used as they are,
+bit for bit. What float64 has already lost in the input cannot be restored: beyond about
+8.6e9 m it resolves positions more coarsely than 1e-6 m, and :func:`differentiate` warns
+once (DataWarning) that an origin should be subtracted (a 300 m circle offset by 1e12 m
+still gives its radius within 0.01 % with ``auto``, though ``finite`` alone is ruined;
+offset by 1e14 m, the input's 1.6 cm resolution ruins ``auto`` too). A
+spline whose equations are singular in float64 (gaps many orders of magnitude longer
+than the other steps) is a DataError too, and a given spline ``cutoff_hz`` must lie
+between 0.5 / duration and 10 / mean step (UsageError).
+
 Layout: this module is the front door; :mod:`._methods` holds the public methods and
 :data:`METHOD_TABLE`; :mod:`._noise` the noise estimate and the plug-in error model;
 :mod:`._spline`, :mod:`._savgol` and :mod:`._finite` the filters themselves; and
@@ -65,12 +82,20 @@ one way only, in that order.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable
 from typing import Any
 
+import numpy as np
 from numpy.typing import ArrayLike
 
-from frenet.differentiate._common import MIN_SAMPLES, Derivatives, Differentiator, MethodInfo
+from frenet.differentiate._common import (
+    MIN_SAMPLES,
+    Derivatives,
+    Differentiator,
+    MethodInfo,
+    _resolution_warning,
+)
 from frenet.differentiate._methods import (
     METHOD_TABLE,
     METHODS,
@@ -81,7 +106,7 @@ from frenet.differentiate._methods import (
     spline,
 )
 from frenet.differentiate._noise import estimate_noise
-from frenet.errors import UsageError
+from frenet.errors import DataWarning, UsageError
 
 __all__ = [
     "METHODS",
@@ -125,7 +150,12 @@ def differentiate(
     Raises:
         UsageError: For an unknown method or option, or a bad option value.
         DataError: For too few samples (the message gives the counts), wrong shapes,
-            NaN or inf, or non-increasing t.
+            NaN or inf, values or time steps out of range (see "Range" in
+            :mod:`frenet.differentiate`), or non-increasing t.
+
+    Warns:
+        DataWarning: Once, when float64 resolves the given positions more coarsely than
+            1e-6 m (coordinates beyond about 8.6e9 m).
     """
     function: Callable[..., Derivatives] | None = (
         METHODS.get(method) if isinstance(method, str) else None
@@ -134,4 +164,8 @@ def differentiate(
         raise UsageError(
             f"unknown differentiation method {method!r}; use one of {', '.join(METHODS)}"
         )
-    return function(t, position, velocity=velocity, acceleration=acceleration, **options)
+    result = function(t, position, velocity=velocity, acceleration=acceleration, **options)
+    message = _resolution_warning(np.asarray(position, dtype=np.float64))
+    if message is not None:
+        warnings.warn(message, DataWarning, stacklevel=2)
+    return result

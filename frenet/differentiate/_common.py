@@ -20,6 +20,16 @@ FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 MIN_SAMPLES = 7
 """Fewest samples any method accepts (the 7-point stencil of ``finite``)."""
+MAX_MAGNITUDE = 1e15
+"""Largest |value| accepted in t (s), position (m), velocity (m/s) and acceleration (m/s²)."""
+MIN_STEP_S = 1e-9
+"""Shortest time step accepted, s."""
+MAX_SPAN_STEPS = 1e12
+"""Longest span of t accepted, in units of its shortest step."""
+CENTRE_ABOVE_M = 1e7
+"""Positions with a larger |coordinate| (m) are differentiated about their mean."""
+RESOLUTION_M = 1e-6
+"""Coarsest float64 resolution (m) of the given positions accepted without a warning."""
 
 
 _UNIFORM_RTOL = 1e-5  # |t - uniform grid| / step below this counts as uniform (no resampling)
@@ -105,6 +115,9 @@ class MethodInfo:
     summary: str
 
 
+_UNITS = {"t": "s", "position": "m", "velocity": "m/s", "acceleration": "m/s^2"}
+
+
 def _check_inputs(
     method: str,
     t: ArrayLike,
@@ -113,10 +126,12 @@ def _check_inputs(
     acceleration: ArrayLike | None,
     min_samples: int,
 ) -> tuple[FloatArray, FloatArray, FloatArray | None, FloatArray | None]:
-    """Return float64 copies of the inputs, checked (shapes, finiteness, increasing t).
+    """Return float64 copies of the inputs, checked (shapes, range, increasing t).
 
     Raises:
-        DataError: On a wrong shape, NaN or inf, non-increasing t or too few samples.
+        DataError: On a wrong shape, NaN or inf, a value beyond :data:`MAX_MAGNITUDE`,
+            non-increasing t, a step below :data:`MIN_STEP_S` or a span over
+            :data:`MAX_SPAN_STEPS` steps, or too few samples.
     """
     times = _float_array(method, "t", t)
     if times.ndim != 1:
@@ -130,6 +145,17 @@ def _check_inputs(
         raise DataError(
             f"differentiate ({method}): t must be strictly increasing; sample {row} has "
             f"t = {float(times[row])!r} s after {float(times[row - 1])!r} s"
+        )
+    shortest = int(np.argmin(steps))
+    step = float(steps[shortest])
+    span = float(times[-1] - times[0])
+    if step < MIN_STEP_S or span > MAX_SPAN_STEPS * step:
+        longest = int(np.argmax(steps))
+        raise DataError(
+            f"differentiate ({method}): t spans {span:.3g} s with steps as short as "
+            f"{step:.3g} s (sample {shortest + 1}); steps must be at least {MIN_STEP_S:g} s "
+            f"and the span at most {MAX_SPAN_STEPS:g} of them (split the record at its "
+            f"longest gap, {float(steps[longest]):.3g} s at sample {longest + 1})"
         )
     arrays: list[FloatArray | None] = []
     named = (("position", position), ("velocity", velocity), ("acceleration", acceleration))
@@ -150,7 +176,11 @@ def _check_inputs(
 
 
 def _float_array(method: str, name: str, value: ArrayLike) -> FloatArray:
-    """Return ``value`` as a finite float64 array (a copy), or raise DataError."""
+    """Return ``value`` as a finite float64 array (a copy), or raise DataError.
+
+    Values beyond ±:data:`MAX_MAGNITUDE` are refused too: their squares and spectra
+    could overflow float64.
+    """
     try:
         array = np.array(value, dtype=np.float64, copy=True)
     except (TypeError, ValueError) as exc:
@@ -161,7 +191,43 @@ def _float_array(method: str, name: str, value: ArrayLike) -> FloatArray:
         raise DataError(
             f"differentiate ({method}): {name} holds NaN or inf (first at sample {row})"
         )
+    large = np.abs(array) > MAX_MAGNITUDE
+    if large.any():
+        where = tuple(int(i) for i in np.argwhere(large)[0])
+        unit = _UNITS[name]
+        raise DataError(
+            f"differentiate ({method}): {name} holds {float(array[where]):.6g} {unit} at "
+            f"sample {where[0]}, beyond the accepted ±{MAX_MAGNITUDE:g} {unit}"
+        )
     return array
+
+
+def _centred(x: FloatArray) -> tuple[FloatArray, FloatArray | None]:
+    """Positions (N, k) m about their mean when a coordinate exceeds :data:`CENTRE_ABOVE_M`.
+
+    Returns:
+        The positions to differentiate and the mean (k,) m subtracted, or x itself and
+        None (the positions of any geodetic frame, which are used as they are).
+    """
+    if x.size == 0 or float(np.max(np.abs(x))) <= CENTRE_ABOVE_M:
+        return x, None
+    origin = x.mean(axis=0)
+    return x - origin, origin
+
+
+def _resolution_warning(position: FloatArray) -> str | None:
+    """A warning text when float64 resolves the positions (N, 3) m coarser than RESOLUTION_M."""
+    if position.size == 0:
+        return None
+    largest = max(float(np.max(position)), -float(np.min(position)))
+    spacing = float(np.spacing(largest))
+    if spacing <= RESOLUTION_M:
+        return None
+    return (
+        f"differentiate: positions reach {largest:.3g} m, where float64 resolves only "
+        f"{spacing:.3g} m; derivatives and curvature lose precision (subtract an origin "
+        f"from the positions before they are stored)"
+    )
 
 
 def _positive(method: str, name: str, value: Any, allow_zero: bool = False) -> float | None:

@@ -21,6 +21,7 @@ from frenet.differentiate._common import (
     Differentiator,
     FloatArray,
     MethodInfo,
+    _centred,
     _check_inputs,
     _integer,
     _positive,
@@ -72,6 +73,13 @@ def _noise_std(method: str, t: FloatArray, x: FloatArray, given: Any) -> tuple[f
     if sigma is None:
         return estimate_noise(t, x), True
     return sigma, False
+
+
+def _uncentred(values: FloatArray, origin: FloatArray | None) -> FloatArray:
+    """Add the mean that :func:`_centred` took off back to the positions values[0] (N, k)."""
+    if origin is not None:
+        values[0] += origin
+    return values
 
 
 def _savgol_parameters(choice: _Choice, step: float) -> dict[str, Any]:
@@ -219,16 +227,28 @@ def spline(
         Position, velocity, acceleration and jerk, each (N, 3), and the choices made.
 
     Options:
-        cutoff_hz: Cutoff frequency in Hz (None: chosen from the noise).
+        cutoff_hz: Cutoff frequency in Hz (None: chosen from the noise), between
+            0.5 / duration and 10 / mean step.
         noise_std_m: Position-noise std in m (None: :func:`estimate_noise`).
 
     Recorded ``velocity`` and ``acceleration`` are not used.
+
+    Raises:
+        UsageError: If ``cutoff_hz`` is outside its range.
     """
     opts = _options("spline", options)
     times, x, _, _ = _check_inputs(
         "spline", t, position, velocity, acceleration, METHOD_TABLE["spline"].min_samples
     )
     cutoff_hz = _positive("spline", "cutoff_hz", opts["cutoff_hz"])
+    if cutoff_hz is not None:
+        low, high = 0.5 / float(times[-1] - times[0]), 10.0 / _step(times)
+        if not low <= cutoff_hz <= high:
+            raise UsageError(
+                f"spline: cutoff_hz must lie between 0.5 / duration = {low:.3g} Hz and "
+                f"10 / step = {high:.3g} Hz for this record, got {cutoff_hz!r}"
+            )
+    x, origin = _centred(x)
     sigma, estimated = _noise_std("spline", times, x, opts["noise_std_m"])
     reason = "given"
     if cutoff_hz is None:
@@ -244,7 +264,7 @@ def spline(
         cutoff_reason=reason,
         resampled=False,
     )
-    return _result(times, values, "spline", parameters, sigma)
+    return _result(times, _uncentred(values, origin), "spline", parameters, sigma)
 
 
 def savgol(
@@ -326,6 +346,7 @@ def savgol(
                 f"savgol: window ({2 * half + 1} samples) must exceed polyorder + 1 "
                 f"= {polyorder + 1}"
             )
+    x, origin = _centred(x)
     sigma, estimated = _noise_std("savgol", times, x, opts["noise_std_m"])
     orders: tuple[int, ...] = (polyorder,) if polyorder is not None else _SAVGOL_ORDERS
     resampled = None
@@ -340,7 +361,7 @@ def savgol(
         reason = f"plug-in: predicted acceleration RMS error {choice.rms:.3g} m/s^2"
     values, parameters = _apply_choice(times, x, choice, resampled, sigma)
     parameters.update(noise_std_m=sigma, noise_estimated=estimated, window_reason=reason)
-    return _result(times, values, "savgol", parameters, sigma)
+    return _result(times, _uncentred(values, origin), "savgol", parameters, sigma)
 
 
 def finite(
@@ -380,7 +401,10 @@ def finite(
     points = _integer("finite", "points", opts["points"], (5, 7, 9))
     assert points is not None  # the default is 7
     times, x, _, _ = _check_inputs("finite", t, position, velocity, acceleration, points)
-    values = _finite_values(times, x, points)
+    centred, origin = _centred(x)
+    values = _finite_values(times, centred, points)
+    if origin is not None:
+        values[0] = x
     return _result(times, values, "finite", {"points": points, "resampled": False}, 0.0)
 
 
@@ -443,7 +467,7 @@ def recorded(
     else:
         assert a is not None
         from_position, parameters["velocity_from_position"] = _derive_series(
-            times, x, how, ("m", "m/s")
+            times, _centred(x)[0], how, ("m", "m/s")
         )
         values, parameters["jerk_from_acceleration"] = _derive_series(times, a, how, _A_UNITS)
         velocity_out, acceleration_out, jerk = from_position[1], a, values[1]
@@ -501,14 +525,19 @@ def auto(
             parameters,
             result.noise_std_m,
         )
-    sigma, estimated = _noise_std("auto", times, x, opts["noise_std_m"])
-    spec, resampled = _plugin_spectrum(times, x, sigma)
+    centred, origin = _centred(x)
+    sigma, estimated = _noise_std("auto", times, centred, opts["noise_std_m"])
+    spec, resampled = _plugin_spectrum(times, centred, sigma)
     choice, reason, predicted = _auto_choice(spec, _TARGET_ORDER)
     if v is not None:
         reason += "; recorded velocity not used (acceleration missing)"
     if a is not None:
         reason += "; recorded acceleration not used (velocity missing)"
-    values, parameters = _apply_choice(times, x, choice, resampled, sigma)
+    values, parameters = _apply_choice(times, centred, choice, resampled, sigma)
+    if choice.method == "finite" and origin is not None:
+        values[0] = x
+    else:
+        _uncentred(values, origin)
     parameters.update(
         noise_std_m=sigma,
         noise_estimated=estimated,

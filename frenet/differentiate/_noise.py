@@ -19,6 +19,7 @@ from frenet.differentiate._common import (
     _UNIFORM_RTOL,
     FloatArray,
     IntArray,
+    _centred,
     _float_array,
     _is_uniform,
     _step,
@@ -55,7 +56,7 @@ def estimate_noise(t: ArrayLike, position: ArrayLike) -> float:
         samples, where noise cannot be told from motion).
 
     Raises:
-        DataError: On wrong shapes, NaN or inf, or non-increasing t.
+        DataError: On wrong shapes, NaN or inf, values beyond ±1e15, or non-increasing t.
     """
     times = _float_array("estimate_noise", "t", t)
     values = _float_array("estimate_noise", "position", position)
@@ -73,6 +74,7 @@ def estimate_noise(t: ArrayLike, position: ArrayLike) -> float:
     if not orders:
         return 0.0
     uniform = _is_uniform(times, _EXACT_RTOL)
+    values, _ = _centred(values)
     return min(_difference_noise(times, values, k, uniform) for k in orders)
 
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from frenet.differentiate._common import _UNIFORM_RTOL, FloatArray, IntArray, _is_uniform, _step
+from frenet.errors import DataError
 
 _SPLINE_KNOTS_PER_PERIOD = 8.0  # knot spacing = cutoff period / 8
 _SPLINE_MIN_SAMPLES = 8
@@ -117,8 +118,12 @@ def _spline_fit(t: FloatArray, y: FloatArray, cutoff: float) -> tuple[FloatArray
     Returns:
         B-spline coefficients (intervals + 5, k) and the knots; basis ``r + a`` is piece
         ``5 - a`` of the cardinal B-spline on knot interval r.
+
+    Raises:
+        DataError: If the equations are singular in float64 (time gaps many orders of
+            magnitude longer than the other steps).
     """
-    from scipy.linalg import solveh_banded
+    from scipy.linalg import LinAlgError, solveh_banded
 
     knots = _spline_knots(t, cutoff)
     gram, rhs = _normal_equations(t, y, knots)
@@ -138,7 +143,15 @@ def _spline_fit(t: FloatArray, y: FloatArray, cutoff: float) -> tuple[FloatArray
     banded = np.zeros((6, size))  # upper form: banded[5 - d, j + d] = A[j, j + d]
     for d in range(6):
         banded[5 - d, d:] = gram[d, : size - d]
-    return solveh_banded(banded, rhs, check_finite=False), knots
+    try:
+        return solveh_banded(banded, rhs, check_finite=False), knots
+    except LinAlgError:
+        steps = np.diff(t)
+        raise DataError(
+            f"differentiate (spline): the smoothing spline's equations are singular in "
+            f"float64 (largest time step {float(steps.max()):.3g} s, median "
+            f"{float(np.median(steps)):.3g} s); split the record at long gaps"
+        ) from None
 
 
 def _unit_integral(coefficients: FloatArray) -> float:

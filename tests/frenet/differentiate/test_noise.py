@@ -37,3 +37,20 @@ def test_estimate_noise_rejects_bad_input() -> None:
         estimate_noise(t[::-1], np.zeros((t.shape[0], 3)))
     with pytest.raises(DataError, match=r"position \(N, 3\); got \(101,\) and \(102, 3\)"):
         estimate_noise(t, np.zeros((t.shape[0] + 1, 3)))
+
+
+def test_estimate_noise_refuses_values_beyond_1e15() -> None:
+    t = sample_times(100.0, 1.0, jitter=False)
+    values = np.zeros((t.shape[0], 3))
+    values[5, 2] = 1e308
+    with pytest.raises(DataError, match=r"position holds 1e\+308 m at sample 5"):
+        estimate_noise(t, values)
+    with pytest.raises(DataError, match=r"t holds 1e\+308 s at sample 0"):
+        estimate_noise(np.full(t.shape, 1e308), values[:, 0])
+
+
+def test_estimate_noise_of_far_offset_positions_is_taken_about_their_mean() -> None:
+    t = sample_times(100.0, 20.0, jitter=True, seed=11)
+    noisy = curve_hunting(t)[0] + 1e-3 * np.random.default_rng(12).standard_normal((len(t), 3))
+    offset = noisy + np.array([1e9, -1e9, 0.0])  # float64 resolves 1.2e-7 m there
+    assert estimate_noise(t, offset) == pytest.approx(estimate_noise(t, noisy), rel=0.02)

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from differentiation_cases import hunting, sample_times
 
 from frenet.differentiate import differentiate
+from frenet.errors import DataError, UsageError
 
 
 def test_spline_uses_given_cutoff_and_times_as_they_are() -> None:
@@ -15,3 +17,34 @@ def test_spline_uses_given_cutoff_and_times_as_they_are() -> None:
     assert result.parameters["resampled"] is False
     assert result.parameters["noise_estimated"] is False
     assert result.noise_std_m == 0.0
+
+
+def test_singular_spline_equations_are_a_data_error(monkeypatch: pytest.MonkeyPatch) -> None:
+    # A gap of 1e9 s after 0.02 s steps made LAPACK's Cholesky fail (LinAlgError).
+    import scipy.linalg
+
+    def singular(*args: object, **kwargs: object) -> None:
+        raise scipy.linalg.LinAlgError("4th leading minor not positive definite")
+
+    monkeypatch.setattr(scipy.linalg, "solveh_banded", singular)
+    t = sample_times(50.0, 4.0, jitter=False)
+    x = hunting(t)[0]
+    t[-1] = 1e9
+    with pytest.raises(DataError, match=r"singular in float64 \(largest time step 1e\+09 s"):
+        differentiate(t, x, method="spline")
+
+
+@pytest.mark.parametrize("cutoff_hz", [1e-300, 1e-3, 1001.0, 1e300])
+def test_cutoff_outside_its_range_is_a_usage_error(cutoff_hz: float) -> None:
+    t = sample_times(100.0, 2.0, jitter=False)  # range 0.25 Hz to 1000 Hz
+    with pytest.raises(UsageError, match=r"cutoff_hz must lie between .* 0\.25 Hz and .* 1e\+03"):
+        differentiate(t, hunting(t)[0], method="spline", cutoff_hz=cutoff_hz)
+
+
+@pytest.mark.parametrize("jitter", [False, True])
+def test_cutoffs_at_the_ends_of_the_range_work(jitter: bool) -> None:
+    t = sample_times(100.0, 2.0, jitter=jitter)
+    duration = float(t[-1] - t[0])
+    for cutoff_hz in (0.5 / duration, 10.0 / (duration / (len(t) - 1))):
+        result = differentiate(t, hunting(t)[0], method="spline", cutoff_hz=cutoff_hz)
+        assert np.all(np.isfinite(result.jerk))
