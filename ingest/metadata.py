@@ -17,11 +17,15 @@ The document (JSON, UTF-8)::
     }
 
 * ``bodies`` maps a body name to its ``topic`` (a topic selector such as
-  ``"/tf:odom->base_link"``, optional) and ``mass_kg`` (a positive number, optional).
+  ``"/tf:odom->base_link"``, optional) and ``mass_kg`` (optional: a number from
+  :data:`MIN_MASS_KG` = 1e-3 kg to :data:`MAX_MASS_KG` = 1e7 kg, a gram to ten
+  thousand tonnes; anything else, including 1e308 or an integer too big for a float,
+  is refused).
   A reader names the body read from that topic after the key, unless the user
   names it otherwise.
 * ``track`` is optional; it is the dict of ``frenet.track.Track.to_dict()``.
 * Unknown keys are kept in ``extra`` and ignored.
+* The JSON text may nest at most ``frenet.fileio.MAX_DOCUMENT_DEPTH`` levels deep.
 
 Where it lives:
 
@@ -41,17 +45,19 @@ Where it lives:
 from __future__ import annotations
 
 import json
-import math
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from frenet.errors import DataError
+from frenet.errors import DataError, shorten
+from frenet.fileio import MAX_DOCUMENT_DEPTH
 
 __all__ = [
     "ATTACHMENT_NAME",
     "BAG_TOPIC",
     "FORMAT",
+    "MAX_MASS_KG",
+    "MIN_MASS_KG",
     "RECORD_NAME",
     "VERSION",
     "BodyInfo",
@@ -68,6 +74,9 @@ RECORD_NAME = "frenet"
 ATTACHMENT_NAME = "frenet.json"
 BAG_TOPIC = "/frenet/metadata"
 TRACK_FORMAT = "frenet-track"
+#: The masses accepted in ``mass_kg``, in kg.
+MIN_MASS_KG = 1e-3
+MAX_MASS_KG = 1e7
 
 
 @dataclass(frozen=True)
@@ -135,18 +144,23 @@ class FrenetMetadata:
 
 
 def _body(name: str, value: Any, where: str) -> BodyInfo:
+    here = f"{where}: frenet metadata body {shorten(name)}"
     if not isinstance(value, Mapping):
-        raise DataError(f"{where}: frenet metadata body {name!r} must be an object")
+        raise DataError(f"{here} must be an object")
     topic = value.get("topic")
     if topic is not None and not isinstance(topic, str):
-        raise DataError(f"{where}: frenet metadata body {name!r}: topic must be a string")
+        raise DataError(f"{here}: topic must be a string")
     mass = value.get("mass_kg")
     if mass is not None:
         if isinstance(mass, bool) or not isinstance(mass, (int, float)):
-            raise DataError(f"{where}: frenet metadata body {name!r}: mass_kg must be a number")
-        if not math.isfinite(mass) or mass <= 0:
+            raise DataError(f"{here}: mass_kg must be a number")
+        # Compared before any conversion: an integer may be too big for a float.
+        if mass <= 0:
+            raise DataError(f"{here}: mass_kg must be positive, got {shorten(mass)}")
+        if not MIN_MASS_KG <= mass <= MAX_MASS_KG:
             raise DataError(
-                f"{where}: frenet metadata body {name!r}: mass_kg must be positive, got {mass!r}"
+                f"{here}: mass_kg must be from {MIN_MASS_KG:g} to {MAX_MASS_KG:g} kg, "
+                f"got {shorten(mass)}"
             )
         mass = float(mass)
     return BodyInfo(topic=topic, mass_kg=mass)
@@ -167,7 +181,7 @@ def from_document(document: Any, where: str) -> FrenetMetadata:
         raise DataError(f"{where}: frenet metadata is not a {FORMAT!r} JSON object")
     version = document.get("version")
     if version != VERSION:
-        raise DataError(f"{where}: frenet metadata version {version!r} is not supported")
+        raise DataError(f"{where}: frenet metadata version {shorten(version)} is not supported")
     bodies_value = document.get("bodies", {})
     if not isinstance(bodies_value, Mapping):
         raise DataError(f"{where}: frenet metadata 'bodies' must be an object")
@@ -183,10 +197,39 @@ def from_document(document: Any, where: str) -> FrenetMetadata:
 
 
 def _loads(text: str | bytes, where: str) -> Any:
+    problem: str | None
     try:
-        return json.loads(text)
+        document = json.loads(text)
+    except RecursionError:
+        document = None
+        problem = "nested too deeply"
     except (ValueError, UnicodeDecodeError) as exc:
-        raise DataError(f"{where}: frenet metadata is not valid JSON ({exc})") from None
+        raise DataError(
+            f"{where}: frenet metadata is not valid JSON ({shorten(str(exc), 200)})"
+        ) from None
+    else:
+        problem = _depth_problem(document)
+    if problem:
+        raise DataError(f"{where}: frenet metadata is {problem}")
+    return document
+
+
+def _depth_problem(document: Any) -> str | None:
+    """Say so if ``document`` nests deeper than ``MAX_DOCUMENT_DEPTH`` (checked iteratively)."""
+    pending: list[tuple[Any, int]] = [(document, 1)]
+    while pending:
+        value, depth = pending.pop()
+        if isinstance(value, (dict, list)):
+            if depth > MAX_DOCUMENT_DEPTH:
+                return f"nested more than {MAX_DOCUMENT_DEPTH} levels deep"
+            items = value.values() if isinstance(value, dict) else value
+            pending.extend((item, depth + 1) for item in items)
+    return None
+
+
+def _version(text: str) -> int | None:
+    """The version number in a record's string map (ASCII digits), or None."""
+    return int(text) if text.isascii() and text.isdigit() and len(text) <= 9 else None
 
 
 def to_record(metadata: FrenetMetadata) -> dict[str, str]:
@@ -227,20 +270,22 @@ def from_mcap(
         here = f"{where}, metadata record {name!r}"
         document: dict[str, Any] = {
             "format": values.get("format"),
-            "version": int(values["version"]) if values.get("version", "").isdigit() else None,
+            "version": _version(values.get("version", "")),
             "bodies": _loads(values.get("bodies", "{}"), here),
         }
         if "track" in values:
             document["track"] = _loads(values["track"], here)
         found = from_document(document, here)
     for name, _media_type, data in attachments:
-        here = f"{where}, attachment {name!r}"
+        here = f"{where}, attachment {shorten(name)}"
         if name == ATTACHMENT_NAME:
             parsed = from_document(_loads(data, here), here)
         elif name.endswith(".json"):
             try:
                 document = json.loads(data)
-            except (ValueError, UnicodeDecodeError):
+            except (ValueError, UnicodeDecodeError, RecursionError):
+                continue
+            if _depth_problem(document):
                 continue
             if not isinstance(document, Mapping) or document.get("format") != TRACK_FORMAT:
                 continue
