@@ -28,6 +28,9 @@ and bit-identical times wherever ``t`` is a whole number of nanoseconds divided
 by 1e9 (as every reader produces). Body names and masses come back through the
 frenet metadata (:mod:`ingest.metadata`).
 
+MCAP files carry their CRCs: each chunk's, the data section's (in the data-end
+record) and the summary's, so a reader can tell damage from a valid file.
+
 Every writer writes to a temporary path next to the target and renames it into
 place, so a failed write leaves no partial output.
 """
@@ -330,7 +333,11 @@ def write_mcap(
                 "use_summary_offsets": False,
             }
         writer = Writer(
-            handle, chunk_size=chunk_size, compression=_compression(compression), **options
+            handle,
+            chunk_size=chunk_size,
+            compression=_compression(compression),
+            enable_data_crcs=True,
+            **options,
         )
         writer.start(profile="ros2", library="frenet-toolkit")
         schema_ids: dict[str, int] = {}
@@ -497,7 +504,7 @@ def write_mcap_foxglove(
         for (_, kind, _, body), q in zip(streams, orientations, strict=True)
     ]
     with atomic_path(path) as temporary, temporary.open("wb") as handle:
-        writer = Writer(handle, compression=_compression(compression))
+        writer = Writer(handle, compression=_compression(compression), enable_data_crcs=True)
         writer.start(profile="", library="frenet-toolkit")
         channel_ids = []
         for _, kind, topic, _ in streams:

@@ -141,3 +141,24 @@ def test_writers_do_not_touch_the_recording(tmp_path: Path) -> None:
     write_ros1_bag(rec, tmp_path / "a.bag")
     write_ros2_bag(rec, tmp_path / "a", storage="mcap")
     np.testing.assert_array_equal(rec["cart"].position, before)
+
+
+@pytest.mark.parametrize("kind", ["ros2", "streamed", "foxglove"])
+def test_mcap_writers_write_the_data_end_and_summary_crcs(tmp_path: Path, kind: str) -> None:
+    import zlib
+
+    path = tmp_path / "r.mcap"
+    if kind == "foxglove":
+        write_mcap_foxglove(recording(), path)
+    else:
+        write_mcap(recording(), path, summary=kind == "ros2")
+    data = path.read_bytes()
+    footer = len(data) - 8 - 29
+    summary_start = int.from_bytes(data[footer + 9 : footer + 17], "little")
+    data_end = (summary_start or footer) - 13
+    assert data[data_end] == 15  # the DataEnd record ends the data section
+    crc = int.from_bytes(data[data_end + 9 : data_end + 13], "little")
+    assert crc == zlib.crc32(data[:data_end])
+    if summary_start:
+        summary_crc = int.from_bytes(data[footer + 25 : footer + 29], "little")
+        assert summary_crc == zlib.crc32(data[summary_start : footer + 25])
