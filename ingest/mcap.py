@@ -18,9 +18,18 @@ Faults:
 * Truncated file: the intact chunks, each checked against its CRC, are read and a
   :class:`frenet.errors.DataWarning` says what was dropped; a file with no intact
   chunk is an error.
+* A file that ends with a footer but is damaged inside is an error naming the
+  offset: a CRC that does not match (data section in the DataEnd record, summary
+  section in the footer; checked where non-zero), a record running past the end,
+  a length or offset pointing outside the file or its chunk. Lengths and offsets
+  read from the file are checked against its size before anything is allocated
+  or sliced.
 * A corrupt chunk (CRC mismatch, undecodable compression, broken records) is an
   error, as are missing schemas, unknown encodings and unreadable types on a
   topic asked for.
+* A Metadata record or Attachment that cannot be read (or whose name differs from
+  the summary's index) is skipped with a :class:`frenet.errors.DataWarning` naming
+  it and what is lost.
 """
 
 from __future__ import annotations
@@ -35,14 +44,14 @@ from dataclasses import dataclass, field
 from io import BytesIO
 from pathlib import Path
 from types import SimpleNamespace
-from typing import Any
+from typing import IO, Any, cast
 
 import numpy as np
 from mcap.decoder import DecoderFactory
 from mcap.records import Schema
 from numpy.typing import NDArray
 
-from frenet.errors import DataError
+from frenet.errors import DataError, shorten
 from frenet.trajectory import Recording
 from ingest.cdr_fast import LAYOUTS, Columns, ColumnsBuilder, decode_bulk, windows
 from ingest.messages import (
@@ -52,7 +61,7 @@ from ingest.messages import (
     kind_of,
     normalize_type,
 )
-from ingest.metadata import FrenetMetadata, from_mcap
+from ingest.metadata import ATTACHMENT_NAME, RECORD_NAME, FrenetMetadata, from_mcap
 from ingest.options import ReadOptions
 
 __all__ = [
@@ -67,6 +76,7 @@ MAGIC = b"\x89MCAP0\r\n"
 _OP_HEADER, _OP_FOOTER, _OP_SCHEMA, _OP_CHANNEL, _OP_MESSAGE, _OP_CHUNK = 1, 2, 3, 4, 5, 6
 _OP_MESSAGE_INDEX, _OP_DATA_END, _OP_METADATA, _OP_ATTACHMENT = 7, 15, 12, 9
 _MESSAGE_HEAD = 22  # channel id u16, sequence u32, log time u64, publish time u64
+_FOOTER_SIZE = 29  # opcode, length, summary start u64, summary offset start u64, CRC u32
 SUPPORTED_ENCODINGS = ("cdr", "ros1", "protobuf", "json")
 
 IntArray = NDArray[np.int64]
@@ -154,6 +164,43 @@ def _decoder_factories() -> list[DecoderFactory]:
 # ---------------------------------------------------------------- record layer
 
 
+class _MapStream:
+    """A read-only, seekable binary stream over bytes in memory (the mapped file).
+
+    A read asks for no more than the bytes that remain, so a length field damaged
+    into a huge number allocates nothing (a file object would allocate it first).
+    """
+
+    def __init__(self, data: mmap.mmap | bytes) -> None:
+        self._data = data
+        self._position = 0
+
+    def read(self, size: int = -1) -> bytes:
+        """Return up to ``size`` bytes (all that remain if negative)."""
+        stop = len(self._data) if size < 0 else min(self._position + size, len(self._data))
+        chunk = bytes(self._data[self._position : stop])
+        self._position = max(stop, self._position)
+        return chunk
+
+    def seek(self, offset: int, whence: int = 0) -> int:
+        """Move to ``offset`` from the start (0), the position (1) or the end (2)."""
+        base = (0, self._position, len(self._data))[whence]
+        self._position = max(base + offset, 0)
+        return self._position
+
+    def tell(self) -> int:
+        """Return the position."""
+        return self._position
+
+    def seekable(self) -> bool:
+        """Whether the stream can seek (it can)."""
+        return True
+
+    def readable(self) -> bool:
+        """Whether the stream can be read (it can)."""
+        return True
+
+
 @dataclass
 class _Chunk:
     """Where one chunk is and what it holds."""
@@ -183,8 +230,12 @@ class McapFile:
         log_span: (first, last) log time in ns per channel id, where known.
         has_summary: Whether the file has a summary section.
         truncated_at: Byte offset where a truncated file ends, or None.
+        ends_properly: Whether the file ends with a footer and the closing magic (so a
+            damaged record inside it is corruption, not truncation).
         metadata: (name, string map) of each Metadata record.
         attachments: (name, media type, data) of each Attachment.
+        lost: What could not be read (Metadata records, Attachments), one message
+            each; :meth:`open` warns of each once the file has passed its CRCs.
     """
 
     path: Path
@@ -196,6 +247,9 @@ class McapFile:
     has_summary: bool = False
     truncated_at: int | None = None
     truncated_in_chunk: bool = False
+    ends_properly: bool = False  # a footer and the closing magic
+    lost: list[str] = field(default_factory=list)
+    _data_end_at: int | None = None  # offset of the DataEnd record, where known
     chunks: list[_Chunk] = field(default_factory=list)
     loose: dict[int, list[int]] = field(default_factory=dict)  # unchunked message offsets
     metadata: list[tuple[str, dict[str, str]]] = field(default_factory=list)
@@ -207,8 +261,9 @@ class McapFile:
         """Open and index ``path``.
 
         Raises:
-            DataError: If the file is not MCAP, is empty, or is truncated before any
-                intact chunk.
+            DataError: If the file is not MCAP, is empty, is truncated before any
+                intact chunk, or fails a CRC (data section, summary, chunk), or is
+                damaged inside although it ends with a footer.
         """
         try:
             with path.open("rb") as handle:
@@ -223,6 +278,13 @@ class McapFile:
         source = cls(path=path, data=data)
         if not source._read_summary():
             source._scan()
+        source._check_data_end()
+        import warnings
+
+        from frenet.errors import DataWarning
+
+        for message in source.lost:
+            warnings.warn(message, DataWarning, stacklevel=2)
         return source
 
     # -- structure
@@ -231,35 +293,84 @@ class McapFile:
         return int(struct.unpack_from("<Q", self.data, offset)[0])
 
     def _record(self, offset: int) -> tuple[int, int, int]:
-        """Return (opcode, content start, content end) of the record at ``offset``."""
+        """Return (opcode, content start, content end) of the record at ``offset``.
+
+        Raises:
+            DataError: If the record's header lies outside the file.
+        """
+        if not 0 <= offset <= len(self.data) - 9:
+            raise DataError(
+                f"{self.path}: a record offset ({offset}) lies outside the file "
+                f"({len(self.data)} bytes)"
+            )
         opcode = self.data[offset]
         length = self._u64(offset + 1)
         return opcode, offset + 9, offset + 9 + length
 
     def _read_summary(self) -> bool:
-        """Index the file from its summary section; False if it must be scanned."""
+        """Index the file from its summary section; False if it must be scanned.
+
+        Checks the summary CRC of a file that ends with a footer (where the writer
+        set it, i.e. non-zero) and finds its DataEnd record.
+
+        Raises:
+            DataError: If the summary CRC does not match or the footer points outside
+                the file.
+        """
         size = len(self.data)
-        footer_at = size - len(MAGIC) - 29
-        if size < 2 * len(MAGIC) + 29 or self.data[size - len(MAGIC) :] != MAGIC:
+        footer_at = size - len(MAGIC) - _FOOTER_SIZE
+        if size < 2 * len(MAGIC) + _FOOTER_SIZE or self.data[size - len(MAGIC) :] != MAGIC:
             return False
-        if self.data[footer_at] != _OP_FOOTER:
+        if self.data[footer_at] != _OP_FOOTER or self._u64(footer_at + 1) != _FOOTER_SIZE - 9:
             return False
+        self.ends_properly = True
         summary_start = self._u64(footer_at + 9)
+        if summary_start and not len(MAGIC) <= summary_start <= footer_at:
+            raise DataError(
+                f"{self.path}: footer at byte {footer_at} is corrupt (summary start "
+                f"{summary_start} outside the file)"
+            )
+        at = (summary_start or footer_at) - 13  # DataEnd: opcode, length 4, CRC u32
+        if at >= len(MAGIC) and self.data[at] == _OP_DATA_END and self._u64(at + 1) == 4:
+            self._data_end_at = at
         if summary_start == 0:
             return False
+        crc = int(struct.unpack_from("<I", self.data, footer_at + 25)[0])
+        if crc and zlib.crc32(memoryview(self.data)[summary_start : footer_at + 25]) != crc:
+            raise DataError(
+                f"{self.path}: summary section at byte {summary_start} is corrupt (CRC mismatch)"
+            )
         from mcap.exceptions import McapError
         from mcap.reader import SeekingReader
 
-        handle = self.path.open("rb")
         try:
-            return self._read_summary_from(SeekingReader(handle))
-        except (McapError, struct.error, EOFError, ValueError, UnicodeDecodeError):
+            return self._read_summary_from(SeekingReader(cast("IO[bytes]", _MapStream(self.data))))
+        except (McapError, struct.error, EOFError, ValueError, UnicodeDecodeError) as exc:
+            if isinstance(exc, DataError):
+                raise
             return False
-        finally:
-            handle.close()
+
+    def _check_data_end(self) -> None:
+        """Check the data section against the CRC of its DataEnd record, if non-zero.
+
+        Raises:
+            DataError: If the CRC does not match, naming the first corrupt chunk
+                where a chunk's own CRC finds it.
+        """
+        at = self._data_end_at
+        if at is None:
+            return
+        crc = int(struct.unpack_from("<I", self.data, at + 9)[0])
+        if crc and zlib.crc32(memoryview(self.data)[:at]) != crc:
+            for chunk in self.chunks:
+                self.decompress(chunk)  # raises for a chunk that fails its own checks
+            raise DataError(
+                f"{self.path}: data section (bytes 0 to {at}) is corrupt "
+                f"(CRC mismatch in the data-end record at byte {at})"
+            )
 
     def _read_summary_from(self, reader: Any) -> bool:
-        from mcap.exceptions import McapError
+        from mcap.records import Attachment, Metadata
 
         summary = reader.get_summary()
         if summary is None:
@@ -272,25 +383,86 @@ class McapFile:
         self.has_summary = True
         self.schemas = dict(summary.schemas)
         self.channels = dict(summary.channels)
-        if summary.statistics is not None:
-            self.counts = dict(summary.statistics.channel_message_counts)
         for index in summary.chunk_indexes:
             offset = index.chunk_start_offset
             self.chunks.append(self._chunk_at(offset, dict(index.message_index_offsets)))
-        try:
-            self.metadata = [(m.name, dict(m.metadata)) for m in reader.iter_metadata()]
-            self.attachments = [
-                (a.name, a.media_type, bytes(a.data)) for a in reader.iter_attachments()
-            ]
-        except (McapError, struct.error, EOFError, ValueError, UnicodeDecodeError) as exc:
-            raise DataError(f"{self.path}: summary points at a broken record ({exc})") from None
+        if summary.statistics is not None:
+            self.counts = dict(summary.statistics.channel_message_counts)
+            # A message record is at least 31 bytes of its chunk's uncompressed records.
+            most = sum(chunk.uncompressed_size for chunk in self.chunks) // (9 + _MESSAGE_HEAD)
+            for channel_id, count in self.counts.items():
+                if not 0 <= count <= most:
+                    raise DataError(
+                        f"{self.path}: summary is corrupt (channel {channel_id} has "
+                        f"{count} messages; the chunks hold at most {most})"
+                    )
+        for metadata_index in summary.metadata_indexes:
+            record = self._indexed(Metadata, metadata_index.offset, metadata_index.name)
+            if record is not None:
+                self.metadata.append((record.name, dict(record.metadata)))
+        for attachment_index in summary.attachment_indexes:
+            record = self._indexed(Attachment, attachment_index.offset, attachment_index.name)
+            if record is not None:
+                self.attachments.append((record.name, record.media_type, bytes(record.data)))
         if not self.counts and self.chunks:
             self._count_from_indexes()
         return True
 
+    def _indexed(self, kind: Any, offset: int, name: str) -> Any:
+        """Read the Metadata or Attachment record named ``name`` that an index puts at ``offset``.
+
+        Returns:
+            The record, or None (with a :class:`~frenet.errors.DataWarning`) if it
+            cannot be read.
+        """
+        opcode = _OP_METADATA if kind.__name__ == "Metadata" else _OP_ATTACHMENT
+        try:
+            found, start, end = self._record(offset)
+            if found != opcode or end > len(self.data):
+                raise ValueError("no such record there")
+            record = self._parse_record(kind, start, end)
+            if record is not None and record.name != name:
+                raise ValueError(f"its name reads {shorten(record.name)}")
+        except (DataError, ValueError) as exc:
+            self._lost(kind, name, offset, str(exc))
+            return None
+        if record is None:
+            self._lost(kind, name, offset, "it cannot be parsed")
+        return record
+
+    def _parse_record(self, kind: Any, start: int, end: int) -> Any:
+        """Parse a Metadata or Attachment record's content; None if it is damaged."""
+        from mcap.data_stream import ReadDataStream
+        from mcap.exceptions import McapError
+
+        try:
+            record = kind.read(ReadDataStream(BytesIO(self.data[start:end])))
+        except (McapError, struct.error, EOFError, ValueError, UnicodeDecodeError):
+            return None
+        if kind.__name__ == "Attachment" and end - start >= 4:
+            # Its CRC (the last field, not kept by the parser) covers the fields before it.
+            crc = int(struct.unpack_from("<I", self.data, end - 4)[0])
+            if crc and zlib.crc32(memoryview(self.data)[start : end - 4]) != crc:
+                return None
+        return record
+
+    def _lost(self, kind: Any, name: str | None, offset: int, reason: str) -> None:
+        """Note that a Metadata or Attachment record cannot be read."""
+        what = "metadata record" if kind.__name__ == "Metadata" else "attachment"
+        named = f" {shorten(name)}" if name is not None else ""
+        frenet = (
+            " (the frenet metadata: body names, masses and track)"
+            if name in (RECORD_NAME, ATTACHMENT_NAME)
+            else ""
+        )
+        self.lost.append(
+            f"{self.path}: {what}{named} at byte {offset} cannot be read ({reason}); "
+            f"its contents{frenet} are ignored"
+        )
+
     def _chunk_at(self, offset: int, message_index: dict[int, int]) -> _Chunk:
         opcode, start, end = self._record(offset)
-        if opcode != _OP_CHUNK or end > len(self.data):
+        if opcode != _OP_CHUNK or end > len(self.data) or start + 32 > end:
             raise DataError(f"{self.path}: chunk at byte {offset} is corrupt (bad record header)")
         uncompressed_size = self._u64(start + 16)
         crc = int(struct.unpack_from("<I", self.data, start + 24)[0])
@@ -299,6 +471,8 @@ class McapFile:
             "utf-8", errors="replace"
         )
         records_at = start + 32 + name_length
+        if records_at + 8 > end:
+            raise DataError(f"{self.path}: chunk at byte {offset} is corrupt (bad length)")
         records_length = self._u64(records_at)
         if records_at + 8 + records_length > end:
             raise DataError(f"{self.path}: chunk at byte {offset} is corrupt (bad length)")
@@ -333,8 +507,14 @@ class McapFile:
         return entries.reshape(-1, 2)
 
     def _scan(self) -> None:
-        """Index the file by reading every record from the start."""
+        """Index the file by reading every record from the start.
+
+        Raises:
+            DataError: If a record is corrupt, or runs past the end of a file that
+                ends properly (damage inside, not truncation).
+        """
         from mcap.data_stream import ReadDataStream
+        from mcap.exceptions import McapError
         from mcap.records import Attachment, Channel, Metadata, Schema
 
         def parse(reader: Any, start: int, end: int) -> Any:
@@ -347,6 +527,11 @@ class McapFile:
                 self.truncated_at = offset
                 break
             opcode, start, end = self._record(offset)
+            if end > size and self.ends_properly:
+                raise DataError(
+                    f"{self.path}: record at byte {offset} is corrupt (its length runs past "
+                    f"the end of the file, which ends with a footer: not a truncation)"
+                )
             if end > size:
                 self.truncated_at = offset
                 self.truncated_in_chunk = opcode == _OP_CHUNK
@@ -367,19 +552,34 @@ class McapFile:
                     self._scan_chunk(chunk, count=True)
                     self.chunks.append(chunk)
                 elif opcode == _OP_METADATA:
-                    record = parse(Metadata, start, end)
-                    self.metadata.append((record.name, dict(record.metadata)))
+                    record = self._parse_record(Metadata, start, end)
+                    if record is None:
+                        self._lost(Metadata, None, offset, "it cannot be parsed")
+                    else:
+                        self.metadata.append((record.name, dict(record.metadata)))
                 elif opcode == _OP_ATTACHMENT:
-                    record = parse(Attachment, start, end)
-                    self.attachments.append((record.name, record.media_type, bytes(record.data)))
+                    record = self._parse_record(Attachment, start, end)
+                    if record is None:
+                        self._lost(Attachment, None, offset, "it cannot be parsed or fails its CRC")
+                    else:
+                        self.attachments.append(
+                            (record.name, record.media_type, bytes(record.data))
+                        )
                 elif opcode in (_OP_DATA_END, _OP_FOOTER):
                     break
-            except (struct.error, EOFError, ValueError, UnicodeDecodeError) as exc:
+            except DataError:
+                raise
+            except (McapError, struct.error, EOFError, ValueError, UnicodeDecodeError) as exc:
                 raise DataError(
                     f"{self.path}: record at byte {offset} is corrupt ({exc})"
                 ) from None
             offset = end
         else:
+            if self.ends_properly:
+                raise DataError(
+                    f"{self.path}: the records end at byte {offset} without reaching the "
+                    f"footer; the file is corrupt"
+                )
             self.truncated_at = size if size > len(MAGIC) else None
         if self.truncated_at is not None and not self.chunks and not self.loose:
             raise DataError(
@@ -552,7 +752,8 @@ class McapFile:
         self, buf: ByteArray, offsets: IntArray, channel_id: int, place: str
     ) -> tuple[IntArray, IntArray, IntArray]:
         """Read the headers of the Message records at ``offsets`` in ``buf``, vectorised."""
-        if offsets.size and (offsets.min() < 0 or offsets.max() + 9 + _MESSAGE_HEAD > buf.size):
+        # Offsets and lengths come from the file: compare without adding to them (int64).
+        if offsets.size and (offsets.min() < 0 or offsets.max() > buf.size - 9 - _MESSAGE_HEAD):
             raise DataError(f"{self.path}: {place} is corrupt (message offset out of range)")
         head = windows(buf, 9 + _MESSAGE_HEAD)[offsets]
         opcode = head[:, 0]
@@ -563,7 +764,7 @@ class McapFile:
             (opcode != _OP_MESSAGE).any()
             or (channel != channel_id).any()
             or (length < _MESSAGE_HEAD).any()
-            or (offsets + 9 + length > buf.size).any()
+            or (length > buf.size - 9 - offsets).any()
         ):
             raise DataError(f"{self.path}: {place} is corrupt (bad message record)")
         return offsets + 9 + _MESSAGE_HEAD, length - _MESSAGE_HEAD, log_ns

@@ -592,3 +592,228 @@ def test_unknown_option_and_single_topic_string(tmp_path: Path) -> None:
     assert read_mcap(path, topics="/marker/pose").names == ["marker"]
     with pytest.raises(UsageError, match="bodies must map body names to topic selectors"):
         read_mcap(path, bodies={"a": 3})  # type: ignore[dict-item]
+
+
+# ---------------------------------------------------------------- damage inside a file
+
+SAMPLE = Path(__file__).resolve().parents[2] / "sample_data" / "wheelset_ros2.mcap"
+FOOTER = 29  # opcode, length, summary start, summary offset start, summary CRC
+
+
+def records(data: bytes | bytearray, start: int, end: int) -> list[tuple[int, int, int, int]]:
+    """(opcode, offset, content start, content end) of the records from start to end."""
+    found = []
+    offset = start
+    while offset < end:
+        opcode = data[offset]
+        length = int.from_bytes(data[offset + 1 : offset + 9], "little")
+        found.append((opcode, offset, offset + 9, offset + 9 + length))
+        offset += 9 + length
+    return found
+
+
+def summary_start(data: bytes | bytearray) -> int:
+    return int.from_bytes(data[len(data) - 8 - FOOTER + 9 :][:8], "little")
+
+
+def without_crcs(data: bytes | bytearray) -> bytearray:
+    """The file with its data-end and summary CRCs zeroed (as writers that skip them)."""
+    out = bytearray(data)
+    start = summary_start(out)
+    out[start - 4 : start] = bytes(4)
+    footer = len(out) - 8 - FOOTER
+    out[footer + 25 : footer + 29] = bytes(4)
+    return out
+
+
+def test_writer_crcs_are_real_and_checked(tmp_path: Path) -> None:
+    import zlib
+
+    path = plain_file(tmp_path, chunk_size=8192)
+    data = path.read_bytes()
+    start = summary_start(data)
+    footer = len(data) - 8 - FOOTER
+    assert data[start - 13] == 15  # the DataEnd record
+    assert int.from_bytes(data[start - 4 : start], "little") == zlib.crc32(data[: start - 13])
+    assert int.from_bytes(data[footer + 25 : footer + 29], "little") == zlib.crc32(
+        data[start : footer + 25]
+    )
+    # A byte changed outside any chunk (here in a message index) fails the data-end CRC.
+    index = next(r for r in records(data, 8, start) if r[0] == 7)
+    broken = bytearray(data)
+    broken[index[3] - 1] ^= 0x01
+    bad = tmp_path / "bad.mcap"
+    bad.write_bytes(bytes(broken))
+    with pytest.raises(DataError) as excinfo:
+        read_mcap(bad)
+    assert one_line(excinfo) == (
+        f"{bad}: data section (bytes 0 to {start - 13}) is corrupt "
+        f"(CRC mismatch in the data-end record at byte {start - 13})"
+    )
+
+
+@pytest.mark.parametrize("where", ["insert", "delete"])
+def test_byte_inserted_or_deleted_inside_is_corrupt_not_truncated(
+    tmp_path: Path, where: str
+) -> None:
+    data = plain_file(tmp_path, chunk_size=8192).read_bytes()
+    middle = len(data) // 2
+    changed = (
+        data[:middle] + b"\x00" + data[middle:]
+        if where == "insert"
+        else data[:middle] + data[middle + 1 :]
+    )
+    for name, content in (("crc.mcap", changed), ("nocrc.mcap", without_crcs(changed))):
+        broken = tmp_path / name
+        broken.write_bytes(bytes(content))
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # no truncation warning with partial data
+            with pytest.raises(DataError) as excinfo:
+                read_mcap(broken)
+        message = one_line(excinfo)
+        assert message.startswith(f"{broken}: ")
+        assert " corrupt" in message
+        assert " byte " in message
+
+
+def test_byte_deleted_from_the_sample_is_corrupt(tmp_path: Path) -> None:
+    data = SAMPLE.read_bytes()
+    for cut in (len(data) // 3, len(data) // 2):
+        broken = tmp_path / f"cut{cut}.mcap"
+        broken.write_bytes(data[:cut] + data[cut + 1 :])
+        with pytest.raises(DataError) as excinfo:
+            read_mcap(broken)
+        message = one_line(excinfo)
+        assert message.startswith(f"{broken}: ")
+        assert " corrupt" in message
+
+
+def test_scanned_record_overrunning_a_file_that_ends_properly_is_corrupt(tmp_path: Path) -> None:
+    data = bytearray(
+        write_mcap(wheelset_recording(), tmp_path / "s.mcap", summary=False).read_bytes()
+    )
+    chunk = next(r for r in records(data, 8, len(data) - 8 - FOOTER) if r[0] == 6)
+    data[chunk[1] + 1 : chunk[1] + 9] = (len(data)).to_bytes(8, "little")
+    broken = tmp_path / "bad.mcap"
+    broken.write_bytes(bytes(data))
+    with pytest.raises(DataError) as excinfo:
+        read_mcap(broken)
+    assert one_line(excinfo) == (
+        f"{broken}: record at byte {chunk[1]} is corrupt (its length runs past the end "
+        f"of the file, which ends with a footer: not a truncation)"
+    )
+
+
+def test_message_index_offset_beyond_int64_is_an_error(tmp_path: Path) -> None:
+    data = without_crcs(plain_file(tmp_path, chunk_size=8192).read_bytes())
+    index = next(r for r in records(data, 8, summary_start(data)) if r[0] == 7)
+    first_offset = index[2] + 6 + 8  # channel u16, entries length u32, log time u64
+    data[first_offset : first_offset + 8] = (2**63 - 1).to_bytes(8, "little")
+    broken = tmp_path / "bad.mcap"
+    broken.write_bytes(bytes(data))
+    with pytest.raises(DataError) as excinfo:
+        read_mcap(broken)
+    assert one_line(excinfo).endswith(" is corrupt (message offset out of range)")
+
+
+def test_chunk_index_offset_outside_the_file_is_an_error(tmp_path: Path) -> None:
+    data = plain_file(tmp_path, chunk_size=8192).read_bytes()
+    start = summary_start(data)
+    chunk_index = next(r for r in records(data, start, len(data) - 8 - FOOTER) if r[0] == 8)
+    changed = bytearray(data)
+    at = chunk_index[2] + 16  # message start and end times, then the chunk's offset
+    changed[at : at + 8] = (2**63).to_bytes(8, "little")
+    broken = tmp_path / "bad.mcap"
+    broken.write_bytes(bytes(changed))
+    with pytest.raises(DataError) as excinfo:
+        McapFile.open(broken)
+    assert one_line(excinfo) == (
+        f"{broken}: summary section at byte {start} is corrupt (CRC mismatch)"
+    )
+    broken.write_bytes(bytes(without_crcs(changed)))
+    with pytest.raises(DataError) as excinfo:
+        McapFile.open(broken)
+    assert one_line(excinfo) == (
+        f"{broken}: a record offset ({2**63}) lies outside the file ({len(data)} bytes)"
+    )
+
+
+def test_huge_length_in_the_summary_allocates_nothing(tmp_path: Path) -> None:
+    import resource
+
+    data = plain_file(tmp_path, chunk_size=8192).read_bytes()
+    start = summary_start(data)
+    changed = bytearray(without_crcs(data))
+    # The first summary record's length says 2**62 bytes.
+    changed[start + 1 : start + 9] = (2**62).to_bytes(8, "little")
+    broken = tmp_path / "bad.mcap"
+    broken.write_bytes(bytes(changed))
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    back = read_mcap(broken)  # the summary is unusable; the intact data section is scanned
+    assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before < 200_000  # KiB
+    assert back.metadata["summary"] is False
+    np.testing.assert_array_equal(
+        back["wheelset"].position, read_mcap(plain_file(tmp_path))["wheelset"].position
+    )
+
+
+def test_summary_message_count_beyond_the_chunks_is_an_error(tmp_path: Path) -> None:
+    data = without_crcs(plain_file(tmp_path, chunk_size=8192).read_bytes())
+    statistics = next(
+        r for r in records(data, summary_start(data), len(data) - 8 - FOOTER) if r[0] == 11
+    )
+    # message count u64, schema u16, channel u32, attachment u32, metadata u32, chunk u32,
+    # start u64, end u64, map byte length u32, then (channel u16, count u64) pairs.
+    first_count = statistics[2] + 8 + 2 + 4 * 4 + 16 + 4 + 2
+    data[first_count : first_count + 8] = (2**62).to_bytes(8, "little")
+    broken = tmp_path / "bad.mcap"
+    broken.write_bytes(bytes(data))
+    with pytest.raises(DataError) as excinfo:
+        read_mcap(broken)
+    assert f"has {2**62} messages; the chunks hold at most " in one_line(excinfo)
+
+
+def test_unreadable_metadata_record_is_a_warning_naming_what_is_lost(tmp_path: Path) -> None:
+    data = plain_file(tmp_path, chunk_size=8192).read_bytes()
+    start = summary_start(data)
+    record = next(r for r in records(data, 8, start) if r[0] == 12)
+    name_at = record[2] + 4  # after the name's length
+    assert data[name_at : name_at + 6] == b"frenet"
+    changed = bytearray(data)
+    changed[name_at : name_at + 4] = bytes(4)
+    broken = tmp_path / "bad.mcap"
+    broken.write_bytes(bytes(changed))
+    with pytest.raises(DataError) as excinfo:  # the data-end CRC finds it
+        read_mcap(broken)
+    assert "data section (bytes 0 to" in one_line(excinfo)
+    broken.write_bytes(bytes(without_crcs(changed)))
+    with pytest.warns(DataWarning) as caught:
+        back = read_mcap(broken)
+    assert [str(w.message) for w in caught if "metadata record" in str(w.message)] == [
+        f"{broken}: metadata record 'frenet' at byte {record[1]} cannot be read (its name "
+        f"reads '\\x00\\x00\\x00\\x00et'); its contents (the frenet metadata: body names, "
+        f"masses and track) are ignored"
+    ]
+    assert back["wheelset/odom"].mass is None
+
+
+def test_attachment_failing_its_crc_is_a_warning(tmp_path: Path) -> None:
+    path = write_mcap(
+        wheelset_recording(), tmp_path / "a.mcap", metadata_in="attachment", chunk_size=8192
+    )
+    data = path.read_bytes()
+    start = summary_start(data)
+    record = next(r for r in records(data, 8, start) if r[0] == 9)
+    changed = without_crcs(data)
+    changed[record[3] - 10] ^= 0x01  # inside the attachment's data
+    broken = tmp_path / "bad.mcap"
+    broken.write_bytes(bytes(changed))
+    with pytest.warns(DataWarning) as caught:
+        back = read_mcap(broken)
+    assert any(
+        str(w.message).startswith(
+            f"{broken}: attachment 'frenet.json' at byte {record[1]} cannot be read ("
+        )
+        for w in caught
+    )
+    assert back["wheelset/odom"].mass is None
