@@ -7,7 +7,7 @@ import math
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -194,15 +194,18 @@ class _Timelines:
         time_ns: Time in ns since the earliest body's first sample, (N,).
         distance_m: The body's own distance (chainage) in whole metres: the series' index,
             (N,).
+        scene_distance_m: The 3D entities' index, (N,): the first body's distance in whole
+            metres at the same instant, so that the bodies keep their places in the scene
+            (the body's own without a first body to follow); unused with ``leader``.
         seconds: Time in s since the earliest body's first sample, (N,).
-        leader: The first body's (time in s, distance in m), strictly increasing in time:
-            the 3D entities are indexed by its distance at the same instant, in whole
-            metres, so that the bodies keep their places in the scene. None indexes them
-            by the body's own distance.
+        leader: The first body's (time in s, distance in m) to interpolate the 3D
+            entities' index from, on the rows logged; None when ``scene_distance_m``
+            holds it.
     """
 
     time_ns: NDArray[np.int64]
     distance_m: NDArray[np.int64]
+    scene_distance_m: NDArray[np.int64]
     seconds: FloatArray
     leader: tuple[FloatArray, FloatArray] | None
 
@@ -214,6 +217,8 @@ class _Timelines:
             # Interpolated on the rows alone: the same values as on every sample.
             at = np.interp(self.seconds[rows], self.leader[0], self.leader[1])
             distance = np.round(at).astype(np.int64)
+        elif scene:
+            distance = self.scene_distance_m[rows]
         else:
             distance = self.distance_m[rows]
         return [
@@ -222,19 +227,29 @@ class _Timelines:
         ]
 
 
-def _timelines(
-    seconds: FloatArray, distance: FloatArray, leader: tuple[FloatArray, FloatArray] | None
-) -> _Timelines:
+class _Leader(NamedTuple):
+    """The first body's time in s, distance in m and distance in whole metres, (N,) each."""
+
+    seconds: FloatArray
+    distance: FloatArray
+    distance_m: NDArray[np.int64]
+
+
+def _timelines(seconds: FloatArray, distance: FloatArray, leader: _Leader | None) -> _Timelines:
     """Timelines of a body from its time in s and distance in m, (N,) each.
 
-    ``leader``: see :attr:`_Timelines.leader`.
+    ``leader`` is the first body's, its time strictly increasing; None indexes the 3D
+    entities by the body's own distance.
     """
-    return _Timelines(
-        np.round(seconds * 1e9).astype(np.int64),
-        np.round(distance).astype(np.int64),
-        seconds,
-        leader,
-    )
+    distance_m = np.round(distance).astype(np.int64)
+    if leader is None:
+        scene, follow = distance_m, None
+    elif np.array_equal(seconds, leader.seconds):
+        # At the leader's own instants interpolation gives its distances exactly.
+        scene, follow = leader.distance_m, None
+    else:
+        scene, follow = distance_m, (leader.seconds, leader.distance)
+    return _Timelines(np.round(seconds * 1e9).astype(np.int64), distance_m, scene, seconds, follow)
 
 
 def _with_contact_channels(results: Results, body: str, frame: pd.DataFrame) -> pd.DataFrame:
@@ -706,7 +721,7 @@ def log_results(
     previews: dict[str, tuple[FloatArray, FloatArray]] = {}
     # The first body's time and distance, when its time strictly increases; it indexes
     # itself by its own distance (interpolating at its own samples gives the same).
-    leader: tuple[FloatArray, FloatArray] | None = None
+    leader: _Leader | None = None
     with progress_bar("Rerun", total=len(results.frames), enabled=progress) as advance:
         for index, (body, frame) in enumerate(results.frames.items()):
             if "time_s" not in frame.columns:
@@ -716,7 +731,7 @@ def log_results(
             distance = _distance_m(frame)
             timelines = _timelines(seconds, distance, leader)
             if index == 0 and len(seconds) > 1 and bool(np.all(np.diff(seconds) > 0)):
-                leader = (seconds, distance)
+                leader = _Leader(seconds, distance, timelines.distance_m)
             scene_paths, strides, strip = _log_scene(
                 recording, body, index, frame, timelines, options
             )
