@@ -1,28 +1,39 @@
 """Benchmark of the built-in simulator: the free wheelset and the seed's two bogies.
 
-Runs, each end to end through ``frenet.sim.simulate`` (integration, model outputs, exact
-kinematics and the Recording) with the contact tables built once beforehand (timed
-separately) and cached, as in a session:
+First the contact tables of both profile pairs: built from scratch (no disk cache) and
+loaded from a warm disk cache (:mod:`frenet.sim.cache`, in a temporary ``FRENET_CACHE``
+so that the user's cache is left alone), best and median of the repeats.
+
+Then runs, each end to end through ``frenet.sim.simulate`` (integration, model outputs,
+exact kinematics and the Recording) with the contact tables built once beforehand and
+cached, as in a session:
 
 * ``wheelset``: the seed's concept demonstration, 300 m of seed-300m at 15 m/s (20 s),
-  0.3 m/s initial lateral velocity (target ≥ 50× real time);
+  0.3 m/s initial lateral velocity (target ≥ 200× real time);
 * ``three-piece`` and ``y25``: the seed's bogies at 17.4 m/s on seed-300m until the
-  front wheelset reaches the end (17.1 s of motion; target ≥ 20× real time).
+  front wheelset reaches the end (17.1 s of motion; target ≥ 60× real time).
 
-Reported per run: the best and median wall time of the repeats, right-hand-side calls
-and the real-time factor (simulated time / wall time). ``--live`` also times each
-bogie while streaming to a Rerun ``.rrd`` file through :class:`frenet.rerun_bridge.
+Reported per run: the best and median wall and CPU time of the repeats (CPU time is the
+steadier figure on a shared machine), right-hand-side calls and the real-time factors
+(simulated time / wall or CPU time). ``--command`` also times each run
+as a command, ``frenet simulate PRESET --speed V -q -o out.mcap`` in a new process,
+alternating a cold disk cache (tables built in the process) with a warm one (tables
+loaded; targets ≥ 25× for the wheelset and ≥ 15× for the bogies). ``--live`` also times
+each bogie while streaming to a Rerun ``.rrd`` file through :class:`frenet.rerun_bridge.
 LiveLogger` (throttled: 30 Hz, 10 % of the wall time) from the integrator's per-step hook,
 and reports the slow-down against the plain run (target < 20 %) and the logger's own
 measured share of the wall time.
 
-Run: ``python benchmarks/simulate.py [--repeats 5] [--live] [--only three-piece]``
+Run: ``python benchmarks/simulate.py [--repeats 5] [--command] [--live] [--only y25]``
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import resource
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -36,12 +47,13 @@ sys.path[:] = [entry for entry in sys.path if Path(entry or ".").resolve() != _H
 
 from frenet.sim import contact_tables, simulate  # noqa: E402
 from frenet.sim.bogie import BogieModel  # noqa: E402
+from frenet.sim.contact import PROFILE_PAIRS, build_tables  # noqa: E402
 from frenet.sim.wheelset import WheelsetModel  # noqa: E402
 
 RUNS: dict[str, dict[str, Any]] = {
-    "wheelset": {"speed": 15.0, "target": 50.0},
-    "three-piece": {"speed": 17.4, "target": 20.0},
-    "y25": {"speed": 17.4, "target": 20.0},
+    "wheelset": {"speed": 15.0, "target": 200.0, "command_target": 25.0},
+    "three-piece": {"speed": 17.4, "target": 60.0, "command_target": 15.0},
+    "y25": {"speed": 17.4, "target": 60.0, "command_target": 15.0},
 }
 
 
@@ -71,18 +83,80 @@ class _Counter:
         WheelsetModel.rhs, BogieModel.rhs = self._originals  # type: ignore[method-assign]
 
 
-def _timed(preset: str, repeats: int, **options: Any) -> tuple[list[float], int, float]:
-    walls = []
+def _timed(
+    preset: str, repeats: int, **options: Any
+) -> tuple[list[float], list[float], int, float]:
+    """Wall and CPU times in s of ``repeats`` runs, their rhs calls and simulated time."""
+    walls, cpus = [], []
     calls = 0
     duration = 0.0
     for _ in range(repeats):
         with _Counter() as counter:
-            start = time.perf_counter()
+            start, start_cpu = time.perf_counter(), time.process_time()
             recording = simulate(preset, speed=RUNS[preset]["speed"], **options)
             walls.append(time.perf_counter() - start)
+            cpus.append(time.process_time() - start_cpu)
         calls = counter.calls
         duration = next(iter(recording)).duration
-    return walls, calls, duration
+    return walls, cpus, calls, duration
+
+
+def _factors(duration: float, walls: list[float], cpus: list[float]) -> str:
+    """Describe wall and CPU times as best / median and real-time factors."""
+    parts = []
+    for label, times in (("wall", walls), ("CPU", cpus)):
+        best, median = min(times), statistics.median(times)
+        parts.append(
+            f"{label} best {best:.3f} s, median {median:.3f} s (real-time factor best "
+            f"{duration / best:.0f}x, median {duration / median:.0f}x)"
+        )
+    return "; ".join(parts)
+
+
+def _tables(repeats: int) -> None:
+    """Print the build and the warm-cache load time of both profile pairs' tables."""
+    for pair in ("apta120-arema140", "p1-uic54"):
+        wheel, rail, inclination = PROFILE_PAIRS[pair]
+        builds, loads = [], []
+        for _ in range(repeats):
+            start = time.perf_counter()
+            build_tables(wheel(), rail(), rail_inclination=inclination, cache=False).summary()
+            builds.append(time.perf_counter() - start)
+            start = time.perf_counter()
+            build_tables(wheel(), rail(), rail_inclination=inclination).summary()
+            loads.append(time.perf_counter() - start)
+        print(
+            f"contact tables {pair}: built in best {min(builds):.2f} s, median "
+            f"{statistics.median(builds):.2f} s; loaded from the disk cache in best "
+            f"{1e3 * min(loads):.1f} ms, median {1e3 * statistics.median(loads):.1f} ms"
+        )
+
+
+def _command(preset: str, cache: Path, out: Path) -> tuple[float, float]:
+    """Wall and CPU time in s of ``frenet simulate`` for ``preset`` in a new process."""
+    command = [sys.executable, "-m", "frenet", "simulate", preset]
+    command += ["--speed", str(RUNS[preset]["speed"]), "-q", "-o", str(out)]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
+    subprocess.run(command, check=True, env={**os.environ, "FRENET_CACHE": str(cache)})
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
+
+
+def _commands(preset: str, repeats: int, duration: float, folder: Path) -> None:
+    """Print the command's wall and CPU time with a cold and a warm cache, alternating."""
+    warm = folder / "warm"
+    _command(preset, warm, folder / "out.mcap")  # fills the warm cache
+    runs: dict[str, list[tuple[float, float]]] = {"cold cache": [], "warm cache": []}
+    for k in range(repeats):
+        runs["cold cache"].append(_command(preset, folder / f"cold{k}", folder / "out.mcap"))
+        runs["warm cache"].append(_command(preset, warm, folder / "out.mcap"))
+    target = RUNS[preset]["command_target"]
+    for label, pairs in runs.items():
+        walls, cpus = [wall for wall, _ in pairs], [cpu for _, cpu in pairs]
+        suffix = f" (target {target:.0f}x)" if label == "warm cache" else ""
+        print(f"  as a command, {label}: {_factors(duration, walls, cpus)}{suffix}")
 
 
 def _live_run(preset: str, path: Path) -> tuple[float, float]:
@@ -112,25 +186,31 @@ def _live_run(preset: str, path: Path) -> tuple[float, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--command", action="store_true", help="also time the command")
     parser.add_argument("--live", action="store_true", help="also time live streaming")
     parser.add_argument("--only", choices=list(RUNS), action="append", help="run only these")
     args = parser.parse_args()
-    presets = args.only or list(RUNS)
+    with tempfile.TemporaryDirectory(prefix="frenet-bench-") as scratch:
+        _run_all(args, Path(scratch))
 
+
+def _run_all(args: argparse.Namespace, scratch: Path) -> None:
+    """Run the benchmarks chosen by ``args``, with the disk cache in ``scratch``."""
+    presets = args.only or list(RUNS)
+    os.environ["FRENET_CACHE"] = str(scratch / "cache")
+    _tables(args.repeats)
     for pair in ("apta120-arema140", "p1-uic54"):
-        start = time.perf_counter()
         contact_tables(pair, gauge_m=1.435, rail_inclination=None).summary()
-        print(f"contact tables {pair} (built once, cached): {time.perf_counter() - start:.2f} s")
     for preset in presets:
         simulate(preset, duration_s=0.5)  # imports and cached grids out of the timed runs
-        walls, calls, duration = _timed(preset, args.repeats)
-        best, median = min(walls), statistics.median(walls)
+        walls, cpus, calls, duration = _timed(preset, args.repeats)
         target = RUNS[preset]["target"]
         print(
-            f"{preset}: {duration:.1f} s simulated, {calls} rhs calls; wall best {best:.3f} s, "
-            f"median {median:.3f} s over {args.repeats}; real-time factor best "
-            f"{duration / best:.0f}x, median {duration / median:.0f}x (target {target:.0f}x)"
+            f"{preset}: {duration:.1f} s simulated, {calls} rhs calls, {args.repeats} runs; "
+            f"{_factors(duration, walls, cpus)} (target {target:.0f}x)"
         )
+        if args.command:
+            _commands(preset, args.repeats, duration, scratch)
         if args.live and preset != "wheelset":
             # Interleave plain and streamed runs so that load changes hit both alike.
             with tempfile.TemporaryDirectory() as folder:
