@@ -31,12 +31,16 @@ from typing import Any, Literal, Protocol
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from frenet.errors import DataError
+from frenet.errors import DataError, shorten
 
 __all__ = [
     "CANT_RULES",
     "CHUNK_ROWS",
     "DEFAULT_GAUGE_M",
+    "MAX_COORDINATE_M",
+    "MAX_GAUGE_M",
+    "MAX_SECTIONS",
+    "MAX_TRACK_LENGTH_M",
     "RAIL_HEAD_ALLOWANCE_M",
     "CantRule",
     "FloatArray",
@@ -50,6 +54,7 @@ __all__ = [
     "check_chainage",
     "chunked",
     "default_cant_reference_m",
+    "number_or_nan",
     "section_index",
     "section_label",
 ]
@@ -63,6 +68,16 @@ DEFAULT_GAUGE_M = 1.435
 #: head width (≈ 65–72 mm) on each side, rounded so that standard gauge gives the 1.500 m
 #: of EN 13803 and AREMA. Pass a track's own ``cant_reference_m`` for other rails.
 RAIL_HEAD_ALLOWANCE_M = 0.065
+
+#: Widest accepted gauge in m (the broadest ever built is 2.14 m).
+MAX_GAUGE_M = 3.0
+#: Longest accepted track in m (1000 km): bounds the tables built along it.
+MAX_TRACK_LENGTH_M = 1e6
+#: Most sections a designed track may have.
+MAX_SECTIONS = 5000
+#: Largest accepted |coordinate| of a track position, and |s| of a measured one, in m
+#: (projected or geocentric coordinates stay below 1e7 m).
+MAX_COORDINATE_M = 1e8
 
 CantRule = Literal["sine", "tangent"]
 #: How the bank angle follows from the cant h and the reference b: ``sin φ_t = h/b``
@@ -222,21 +237,18 @@ def check_chainage(s: ArrayLike, length: float, name: str) -> FloatArray:
         DataError: If s is not finite or lies outside the track.
     """
     values = np.atleast_1d(np.asarray(s, dtype=np.float64))
+    where = f"track {shorten(name)}"
     if values.ndim != 1:
-        raise DataError(
-            f"track {name!r}: s must be a scalar or a 1-D array, got shape {values.shape}"
-        )
+        raise DataError(f"{where}: s must be a scalar or a 1-D array, got shape {values.shape}")
     bad = ~np.isfinite(values)
     if bad.any():
-        raise DataError(
-            f"track {name!r}: s holds NaN or inf (first at index {int(np.argmax(bad))})"
-        )
+        raise DataError(f"{where}: s holds NaN or inf (first at index {int(np.argmax(bad))})")
     margin = _S_TOLERANCE * max(length, 1.0)
     outside = (values < -margin) | (values > length + margin)
     if outside.any():
         index = int(np.argmax(outside))
         raise DataError(
-            f"track {name!r}: s = {values[index]:.6g} m (index {index}) is outside "
+            f"{where}: s = {values[index]:.6g} m (index {index}) is outside "
             f"the track, 0 to {length:.6g} m"
         )
     return np.clip(values, 0.0, length)
@@ -264,26 +276,40 @@ def default_cant_reference_m(gauge_m: float) -> float:
     return round(float(gauge_m) + RAIL_HEAD_ALLOWANCE_M, 9)
 
 
+def number_or_nan(value: Any) -> float:
+    """Return a number (not a boolean) as a float; NaN for anything else or an overflow.
+
+    Args:
+        value: Any value, e.g. a field of a document.
+    """
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return math.nan
+    try:
+        return float(value)
+    except OverflowError:  # an integer beyond the float range
+        return math.nan
+
+
 def cant_problem(gauge_m: float, cant_reference_m: Any, cant_rule: Any) -> tuple[str, str] | None:
     """Return ``(field, message)`` for an invalid cant reference or rule, or None.
 
     Args:
         gauge_m: Gauge G in m (already checked).
-        cant_reference_m: Rail-head centre distance b in m; at least the gauge.
+        cant_reference_m: Rail-head centre distance b in m; from the gauge to twice it.
         cant_rule: One of :data:`CANT_RULES`.
     """
-    if (
-        isinstance(cant_reference_m, bool)
-        or not isinstance(cant_reference_m, (int, float))
-        or not math.isfinite(cant_reference_m)
-        or cant_reference_m < gauge_m
-    ):
+    reference = number_or_nan(cant_reference_m)
+    if not (math.isfinite(reference) and reference >= gauge_m):
         return "cant_reference_m", (
             f"must be a number >= gauge_m ({gauge_m:g} m: the rail-head centres lie outside "
-            f"the gauge faces), got {cant_reference_m!r}"
+            f"the gauge faces), got {shorten(cant_reference_m)}"
+        )
+    if reference > 2.0 * gauge_m:
+        return "cant_reference_m", (
+            f"must be at most twice gauge_m ({2.0 * gauge_m:g} m), got {shorten(cant_reference_m)}"
         )
     if cant_rule not in CANT_RULES:
-        return "cant_rule", f"must be one of {', '.join(CANT_RULES)}, got {cant_rule!r}"
+        return "cant_rule", f"must be one of {', '.join(CANT_RULES)}, got {shorten(cant_rule)}"
     return None
 
 

@@ -14,8 +14,15 @@ import math
 from collections.abc import Mapping
 from typing import Any, NamedTuple
 
-from frenet.errors import DataError
-from frenet.track.base import DEFAULT_GAUGE_M, CantRule, cant_problem, default_cant_reference_m
+from frenet.errors import DataError, shorten
+from frenet.track.base import (
+    DEFAULT_GAUGE_M,
+    MAX_GAUGE_M,
+    CantRule,
+    cant_problem,
+    default_cant_reference_m,
+    number_or_nan,
+)
 
 __all__ = [
     "COMMON_FIELDS",
@@ -23,6 +30,7 @@ __all__ = [
     "VERSION",
     "Header",
     "check_fields",
+    "field_name",
     "finite_number",
     "read_header",
 ]
@@ -31,6 +39,8 @@ FORMAT = "frenet-track"
 VERSION = 1
 #: Fields of every track document.
 COMMON_FIELDS = ("format", "version", "name", "gauge_m", "cant_reference_m", "cant_rule")
+#: Longest key quoted as is in a message.
+_FIELD_NAME_LIMIT = 40
 
 
 class Header(NamedTuple):
@@ -52,19 +62,38 @@ class Header(NamedTuple):
     cant_rule: CantRule
 
 
-def finite_number(value: Any, where: str) -> float:
+def finite_number(
+    value: Any, where: str, *, low: float = -math.inf, high: float = math.inf
+) -> float:
     """Return ``value`` as a float.
 
     Args:
         value: The field's value.
         where: Source and field path for the message, e.g. ``"track.yaml: start.x_m"``.
+        low: Smallest accepted value, in the field's unit.
+        high: Largest accepted value, in the field's unit.
 
     Raises:
-        DataError: If the value is not a finite number (booleans are refused).
+        DataError: If the value is not a finite number (booleans are refused; so are
+            integers too large for a float) or lies outside ``[low, high]``.
     """
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise DataError(f"{where}: must be a finite number, got {value!r}")
-    return float(value)
+    number = number_or_nan(value)
+    if not math.isfinite(number):
+        raise DataError(f"{where}: must be a finite number, got {shorten(value)}")
+    if not low <= number <= high:
+        raise DataError(f"{where}: must be from {low:g} to {high:g}, got {shorten(value)}")
+    return number
+
+
+def field_name(key: str) -> str:
+    """Return a document key as it may appear in a message: as is if short and printable.
+
+    Other keys are quoted by :func:`frenet.errors.shorten`.
+
+    Args:
+        key: A mapping key of the document, as text.
+    """
+    return key if len(key) <= _FIELD_NAME_LIMIT and key.isprintable() else shorten(key)
 
 
 def check_fields(data: Mapping[str, Any], allowed: tuple[str, ...], where: str) -> None:
@@ -80,7 +109,9 @@ def check_fields(data: Mapping[str, Any], allowed: tuple[str, ...], where: str) 
     """
     unknown = sorted(str(key) for key in data if key not in allowed)
     if unknown:
-        raise DataError(f"{where}{unknown[0]}: unknown field; fields are {', '.join(allowed)}")
+        raise DataError(
+            f"{where}{field_name(unknown[0])}: unknown field; fields are {', '.join(allowed)}"
+        )
 
 
 def read_header(data: Any, source: str, default_name: str) -> Header:
@@ -98,17 +129,20 @@ def read_header(data: Any, source: str, default_name: str) -> Header:
     if not isinstance(data, Mapping):
         raise DataError(f"{source}: a track file must hold a mapping, got {type(data).__name__}")
     if data.get("format") != FORMAT:
-        raise DataError(f"{source}: format: must be {FORMAT!r}, got {data.get('format')!r}")
+        raise DataError(f"{source}: format: must be {FORMAT!r}, got {shorten(data.get('format'))}")
     if data.get("version") != VERSION or isinstance(data.get("version"), bool):
         raise DataError(
-            f"{source}: version: unsupported {data.get('version')!r}; this reader knows {VERSION}"
+            f"{source}: version: unsupported {shorten(data.get('version'))}; "
+            f"this reader knows {VERSION}"
         )
     name = data.get("name", default_name)
     if not isinstance(name, str) or not name:
-        raise DataError(f"{source}: name: must be a non-empty string, got {name!r}")
+        raise DataError(f"{source}: name: must be a non-empty string, got {shorten(name)}")
     gauge = finite_number(data.get("gauge_m", DEFAULT_GAUGE_M), f"{source}: gauge_m")
     if gauge <= 0:
         raise DataError(f"{source}: gauge_m: must be > 0, got {gauge!r}")
+    if gauge > MAX_GAUGE_M:
+        raise DataError(f"{source}: gauge_m: must be at most {MAX_GAUGE_M:g} m, got {gauge!r}")
     reference = data.get("cant_reference_m", default_cant_reference_m(gauge))
     rule = data.get("cant_rule", "sine")
     problem = cant_problem(gauge, reference, rule)

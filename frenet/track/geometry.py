@@ -35,9 +35,13 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
-from frenet.errors import DataError
+from frenet.errors import DataError, shorten
 from frenet.track.base import (
     DEFAULT_GAUGE_M,
+    MAX_COORDINATE_M,
+    MAX_GAUGE_M,
+    MAX_SECTIONS,
+    MAX_TRACK_LENGTH_M,
     CantRule,
     FloatArray,
     IntArray,
@@ -47,6 +51,7 @@ from frenet.track.base import (
     cant_problem,
     canted_frame,
     check_chainage,
+    chunked,
     default_cant_reference_m,
     section_index,
     section_label,
@@ -108,11 +113,15 @@ def track_problem(sections: Sequence[Any], gauge_m: float, pivot: str) -> tuple[
         pivot: Superelevation pivot, one of :data:`PIVOTS`.
     """
     if not (isinstance(gauge_m, (int, float)) and math.isfinite(gauge_m) and gauge_m > 0):
-        return "gauge_m", f"must be > 0, got {gauge_m!r}"
+        return "gauge_m", f"must be > 0, got {shorten(gauge_m)}"
+    if gauge_m > MAX_GAUGE_M:
+        return "gauge_m", f"must be at most {MAX_GAUGE_M:g} m, got {gauge_m!r}"
     if pivot not in PIVOTS:
-        return "pivot", f"must be one of {', '.join(PIVOTS)}, got {pivot!r}"
+        return "pivot", f"must be one of {', '.join(PIVOTS)}, got {shorten(pivot)}"
     if not sections:
         return "sections", "must hold at least one section"
+    if len(sections) > MAX_SECTIONS:
+        return "sections", f"must hold at most {MAX_SECTIONS} sections, got {len(sections)}"
     for index, section in enumerate(sections):
         if not isinstance(section, Section):
             return f"sections[{index}]", f"must be a Section, got {type(section).__name__}"
@@ -120,6 +129,12 @@ def track_problem(sections: Sequence[Any], gauge_m: float, pivot: str) -> tuple[
             return f"sections[{index}].superelevation_m", (
                 f"must be < gauge_m ({gauge_m:g} m), got {section.superelevation_m!r}"
             )
+    length = math.fsum(section.length_m for section in sections)
+    if length > MAX_TRACK_LENGTH_M:
+        return "sections", (
+            f"the track is {length:.6g} m long, more than the limit of "
+            f"{MAX_TRACK_LENGTH_M:g} m ({MAX_TRACK_LENGTH_M / 1000:g} km)"
+        )
     return None
 
 
@@ -161,16 +176,18 @@ class Track:
                 default_cant_reference_m(gauge_m) if cant_reference_m is None else cant_reference_m
             )
             problem = cant_problem(gauge_m, reference, cant_rule)
+        where = f"track {shorten(name)}"
         if problem is not None:
-            raise DataError(f"track {name!r}: {problem[0]}: {problem[1]}")
+            raise DataError(f"{where}: {problem[0]}: {problem[1]}")
         start = np.asarray(start_position_m, dtype=np.float64)
         if (
             start.shape != (3,)
-            or not np.isfinite(start).all()
+            or not (np.abs(start) <= MAX_COORDINATE_M).all()
             or not math.isfinite(start_heading_rad)
         ):
             raise DataError(
-                f"track {name!r}: start: position must be 3 finite numbers and the heading finite"
+                f"{where}: start: position must be 3 numbers from {-MAX_COORDINATE_M:g} to "
+                f"{MAX_COORDINATE_M:g} m and the heading finite"
             )
         self._name = str(name)
         self._sections = sections
@@ -225,8 +242,13 @@ class Track:
         self._piece_starts = np.concatenate(piece_starts)
         piece_section = section_index(starts[:-1], self._piece_starts)
         piece_lengths = np.diff(np.concatenate([self._piece_starts, [starts[-1]]]))
-        heading, kappa = self._heading_curvature(piece_section, self._piece_starts)
-        dx, dy = _plan_displacement(piece_lengths, heading, kappa, self._rate[piece_section])
+        dx = np.empty(len(self._piece_starts))
+        dy = np.empty(len(self._piece_starts))
+        for rows in chunked(len(self._piece_starts)):
+            heading, kappa = self._heading_curvature(piece_section[rows], self._piece_starts[rows])
+            dx[rows], dy[rows] = _plan_displacement(
+                piece_lengths[rows], heading, kappa, self._rate[piece_section[rows]]
+            )
         self._piece_xy = self._start[:2] + np.column_stack(
             [
                 np.concatenate([[0.0], np.cumsum(dx)[:-1]]),
@@ -415,6 +437,11 @@ class Track:
             raise DataError(
                 f"{source}: sections: must be a list, got {type(raw_sections).__name__}"
             )
+        if len(raw_sections) > MAX_SECTIONS:
+            raise DataError(
+                f"{source}: sections: must hold at most {MAX_SECTIONS} sections, "
+                f"got {len(raw_sections)}"
+            )
         sections = [
             Section.from_dict(item, where=f"{source}: sections[{index}]")
             for index, item in enumerate(raw_sections)
@@ -427,9 +454,16 @@ class Track:
         if not isinstance(start, Mapping):
             raise DataError(f"{source}: start: must be a mapping, got {type(start).__name__}")
         check_fields(start, _START_FIELDS, f"{source}: start.")
-        x, y, z, heading = (
-            finite_number(start.get(key, 0.0), f"{source}: start.{key}") for key in _START_FIELDS
+        x, y, z = (
+            finite_number(
+                start.get(key, 0.0),
+                f"{source}: start.{key}",
+                low=-MAX_COORDINATE_M,
+                high=MAX_COORDINATE_M,
+            )
+            for key in _START_FIELDS[:3]
         )
+        heading = finite_number(start.get("heading_rad", 0.0), f"{source}: start.heading_rad")
         return cls(
             sections,
             gauge_m=header.gauge_m,

@@ -38,9 +38,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from frenet.errors import DataError
+from frenet.errors import DataError, shorten
 from frenet.track.base import (
     DEFAULT_GAUGE_M,
+    MAX_COORDINATE_M,
+    MAX_GAUGE_M,
+    MAX_TRACK_LENGTH_M,
     CantRule,
     FloatArray,
     Projection,
@@ -51,7 +54,13 @@ from frenet.track.base import (
     check_chainage,
     default_cant_reference_m,
 )
-from frenet.track.document import COMMON_FIELDS, check_fields, finite_number, read_header
+from frenet.track.document import (
+    COMMON_FIELDS,
+    check_fields,
+    field_name,
+    finite_number,
+    read_header,
+)
 from frenet.track.projection import DEFAULT_MAX_OFFSET_M, project
 
 __all__ = ["MeasuredTrack", "read_centreline_csv"]
@@ -65,15 +74,57 @@ _COLUMN_NAMES: dict[str, tuple[str, ...]] = {
     "cant": ("cant", "cant_m", "superelevation_m"),
 }
 _LABELS = ("0:measured",)
+#: Header cells a message quotes.
+_HEADER_SHOWN = 8
 #: Fields of a measured-track document and of its ``centreline``.
 _FIELDS = (*COMMON_FIELDS, "smoothing_wavelength_m", "centreline")
 _CENTRELINE_FIELDS = ("s_m", "x_m", "y_m", "z_m", "cant_m")
 
 
-def _smoothing_spline(s: FloatArray, values: FloatArray, lam: float | None) -> Any:
+def _smoothing_spline(s: FloatArray, values: FloatArray, lam: float | None, where: str) -> Any:
+    """Return the cubic smoothing spline of ``values`` (N,) over ``s`` (N,) in m.
+
+    Raises:
+        DataError: Starting with ``where``, if scipy cannot fit it, or its arithmetic
+            overflows or divides by zero (samples packed too close for float64).
+    """
     from scipy.interpolate import make_smoothing_spline
 
-    return make_smoothing_spline(s, values, lam=lam)
+    try:
+        with np.errstate(divide="raise", over="raise", invalid="raise"):
+            return make_smoothing_spline(s, values, lam=lam)
+    except (ValueError, FloatingPointError) as error:  # also numpy's LinAlgError
+        raise DataError(
+            f"{where}: cannot fit the smoothing spline ({shorten(str(error))})"
+        ) from None
+
+
+def _check_samples(values: FloatArray, label: str, where: str, *, bounded: bool = True) -> None:
+    """Refuse non-finite samples, and with ``bounded`` values beyond ±:data:`MAX_COORDINATE_M`.
+
+    Args:
+        values: One row per sample, (N,) or (N, 3), in m.
+        label: Name of the array in the message.
+        where: Start of the message, e.g. ``"track 'survey'"``.
+        bounded: Whether to check the coordinate bound.
+
+    Raises:
+        DataError: Naming the first bad sample.
+    """
+    rows = values.reshape(len(values), -1)
+    bad = ~np.isfinite(rows).all(axis=1)
+    if bad.any():
+        raise DataError(
+            f"{where}: {label} holds NaN or inf (first at sample {int(np.argmax(bad))})"
+        )
+    if not bounded:
+        return
+    huge = (np.abs(rows) > MAX_COORDINATE_M).any(axis=1)
+    if huge.any():
+        raise DataError(
+            f"{where}: {label} holds a value beyond ±{MAX_COORDINATE_M:g} m "
+            f"(first at sample {int(np.argmax(huge))})"
+        )
 
 
 class MeasuredTrack:
@@ -110,7 +161,7 @@ class MeasuredTrack:
         cant_reference_m: float | None = None,
         cant_rule: CantRule = "sine",
     ) -> None:
-        where = f"track {name!r}"
+        where = f"track {shorten(name)}"
         position = np.array(position_m, dtype=np.float64)
         if position.ndim != 2 or position.shape[1] != 3 or len(position) < _MIN_SAMPLES:
             raise DataError(
@@ -118,6 +169,7 @@ class MeasuredTrack:
                 f"got {position.shape}"
             )
         count = len(position)
+        _check_samples(position, "position", where)
         if s_m is None:
             s = np.concatenate(
                 [[0.0], np.cumsum(np.linalg.norm(np.diff(position, axis=0), axis=1))]
@@ -125,16 +177,12 @@ class MeasuredTrack:
         else:
             s = np.array(s_m, dtype=np.float64)
         cant = None if cant_m is None else np.array(cant_m, dtype=np.float64)
-        for label, values in (("position", position), ("s", s), ("cant", cant)):
+        for label, values in (("s", s), ("cant", cant)):
             if values is None:
                 continue
-            if label != "position" and values.shape != (count,):
+            if values.shape != (count,):
                 raise DataError(f"{where}: {label} must have shape ({count},), got {values.shape}")
-            bad = ~np.isfinite(values.reshape(count, -1)).all(axis=1)
-            if bad.any():
-                raise DataError(
-                    f"{where}: {label} holds NaN or inf (first at sample {int(np.argmax(bad))})"
-                )
+            _check_samples(values, label, where, bounded=label == "s" and s_m is not None)
         steps = np.diff(s)
         if (steps <= 0).any():
             row = int(np.argmax(steps <= 0)) + 1
@@ -142,8 +190,15 @@ class MeasuredTrack:
                 f"{where}: s must be strictly increasing; sample {row} has "
                 f"s = {float(s[row])!r} m after {float(s[row - 1])!r} m"
             )
+        if s[-1] - s[0] > MAX_TRACK_LENGTH_M:
+            raise DataError(
+                f"{where}: s: the centreline is {s[-1] - s[0]:.6g} m long, more than the limit "
+                f"of {MAX_TRACK_LENGTH_M:g} m ({MAX_TRACK_LENGTH_M / 1000:g} km)"
+            )
         if not (math.isfinite(gauge_m) and gauge_m > 0):
             raise DataError(f"{where}: gauge_m: must be > 0, got {gauge_m!r}")
+        if gauge_m > MAX_GAUGE_M:
+            raise DataError(f"{where}: gauge_m: must be at most {MAX_GAUGE_M:g} m, got {gauge_m!r}")
         reference = (
             default_cant_reference_m(gauge_m) if cant_reference_m is None else cant_reference_m
         )
@@ -161,6 +216,11 @@ class MeasuredTrack:
                 f"{where}: smoothing_wavelength_m: must be > 0 (or None), "
                 f"got {smoothing_wavelength_m!r}"
             )
+        if smoothing_wavelength_m is not None and smoothing_wavelength_m > MAX_TRACK_LENGTH_M:
+            raise DataError(
+                f"{where}: smoothing_wavelength_m: must be at most {MAX_TRACK_LENGTH_M:g} m, "
+                f"got {smoothing_wavelength_m!r}"
+            )
         self._name = str(name)
         self._gauge_m = float(gauge_m)
         self._cant_reference_m = float(reference)
@@ -176,13 +236,23 @@ class MeasuredTrack:
         lam = None
         if smoothing_wavelength_m is not None:
             lam = (smoothing_wavelength_m / (2 * np.pi)) ** 4 / float(np.median(np.diff(chainage)))
+            if not math.isfinite(lam):
+                raise DataError(
+                    f"{where}: smoothing_wavelength_m: {smoothing_wavelength_m!r} m is too long "
+                    "for the sample spacing"
+                )
         from scipy.interpolate import BSpline
 
-        fits = [_smoothing_spline(chainage, position[:, axis], lam) for axis in range(3)]
+        fits = [
+            _smoothing_spline(chainage, position[:, axis], lam, f"{where}: {axis_name}")
+            for axis, axis_name in enumerate("xyz")
+        ]
         self._position = BSpline(fits[0].t, np.column_stack([fit.c for fit in fits]), fits[0].k)
         self._d1 = self._position.derivative(1)
         self._d2 = self._position.derivative(2)
-        self._cant = None if cant is None else _smoothing_spline(chainage, cant, lam)
+        self._cant = (
+            None if cant is None else _smoothing_spline(chainage, cant, lam, f"{where}: cant")
+        )
         self._length = float(chainage[-1])
         self._starts = np.zeros(1)
         self._starts.setflags(write=False)
@@ -367,8 +437,9 @@ class MeasuredTrack:
             values = centreline[key]
             if not isinstance(values, list):
                 raise DataError(f"{source}: centreline.{key}: must be a list of numbers")
+            bound = math.inf if key == "cant_m" else MAX_COORDINATE_M
             columns[key] = [
-                finite_number(value, f"{source}: centreline.{key}[{i}]")
+                finite_number(value, f"{source}: centreline.{key}[{i}]", low=-bound, high=bound)
                 for i, value in enumerate(values)
             ]
             if len(columns[key]) != len(columns.get("x_m", columns[key])):
@@ -426,25 +497,29 @@ def read_centreline_csv(path: str | os.PathLike[str]) -> dict[str, FloatArray]:
         matches = [index for index, cell in enumerate(header) if cell in names]
         if len(matches) > 1:
             raise DataError(
-                f"{where}: more than one {key} column ({', '.join(header[i] for i in matches)})"
+                f"{where}: more than one {key} column "
+                f"({', '.join(field_name(header[i]) for i in matches)})"
             )
         if matches:
             found[key] = matches[0]
         elif key in ("x", "y", "z"):
-            raise DataError(f"{where}: missing column {key!r} (header: {', '.join(header)})")
+            shown = [field_name(cell) for cell in header[:_HEADER_SHOWN]]
+            more = ", …" if len(header) > _HEADER_SHOWN else ""
+            raise DataError(f"{where}: missing column {key!r} (header: {', '.join(shown)}{more})")
     columns: dict[str, list[float]] = {key: [] for key in found}
     for number, row in rows[1:]:
         for key, index in found.items():
             if index >= len(row):
                 raise DataError(
-                    f"{where}: line {number}: missing value for column {header[index]!r}"
+                    f"{where}: line {number}: missing value for column {shorten(header[index])}"
                 )
             cell = row[index].strip()
             try:
                 columns[key].append(float(cell))
             except ValueError:
                 raise DataError(
-                    f"{where}: line {number}, column {header[index]!r}: {cell!r} is not a number"
+                    f"{where}: line {number}, column {shorten(header[index])}: {shorten(cell)} "
+                    "is not a number"
                 ) from None
     arrays = {key: np.asarray(values, dtype=np.float64) for key, values in columns.items()}
     if "s" in arrays:
@@ -452,7 +527,7 @@ def read_centreline_csv(path: str | os.PathLike[str]) -> dict[str, FloatArray]:
         if (steps <= 0).any():
             sample = int(np.argmax(steps <= 0)) + 1
             raise DataError(
-                f"{where}: line {rows[sample + 1][0]}, column {header[found['s']]!r}: "
+                f"{where}: line {rows[sample + 1][0]}, column {shorten(header[found['s']])}: "
                 f"s = {float(arrays['s'][sample])!r} m does not increase "
                 f"(previous {float(arrays['s'][sample - 1])!r} m)"
             )

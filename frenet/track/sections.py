@@ -26,11 +26,15 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, Literal
 
-from frenet.errors import DataError
+from frenet.errors import DataError, shorten
+from frenet.track.base import MAX_TRACK_LENGTH_M, number_or_nan
+from frenet.track.document import field_name
 
 __all__ = [
     "DEGREE_OF_CURVE_RADIUS_M",
     "MAX_GRADE",
+    "MAX_RADIUS_M",
+    "MIN_RADIUS_M",
     "SECTION_KINDS",
     "Direction",
     "Section",
@@ -50,6 +54,11 @@ DEGREE_OF_CURVE_RADIUS_M = 5729.578 * 0.3048
 
 #: Largest accepted |grade| (rise over run); larger values are taken for a percent mix-up.
 MAX_GRADE = 0.2
+
+#: Accepted radii in m: the tightest tramway curves have about 10 m (a degree of curve
+#: below 180° means more than 9.7 m); beyond 1e8 m a curve is straight to float precision.
+MIN_RADIUS_M = 5.0
+MAX_RADIUS_M = 1e8
 
 _FILE_FIELDS = (
     "type",
@@ -129,11 +138,16 @@ class Section:
         Field names are those of the track file (``type`` for :attr:`kind`).
         """
         if self.kind not in SECTION_KINDS:
-            return "type", f"must be one of {', '.join(SECTION_KINDS)}, got {self.kind!r}"
+            return "type", f"must be one of {', '.join(SECTION_KINDS)}, got {shorten(self.kind)}"
         if not _positive_finite(self.length_m):
             return "length_m", f"must be > 0, got {self.length_m!r}"
+        if self.length_m > MAX_TRACK_LENGTH_M:
+            return "length_m", (
+                f"must be at most {MAX_TRACK_LENGTH_M:g} m (the longest track), "
+                f"got {self.length_m!r}"
+            )
         if self.direction is not None and self.direction not in ("left", "right"):
-            return "direction", f"must be 'left' or 'right', got {self.direction!r}"
+            return "direction", f"must be 'left' or 'right', got {shorten(self.direction)}"
         radius_problem = self._radius_problem()
         if radius_problem is not None:
             return radius_problem
@@ -162,6 +176,10 @@ class Section:
             return "radius_m", "required for a curve (or degree_of_curve_deg)"
         if radius is not None and not _positive_finite(radius):
             return "radius_m", f"must be > 0, got {radius!r}"
+        if radius is not None and not MIN_RADIUS_M <= radius <= MAX_RADIUS_M:
+            return "radius_m", (
+                f"must be from {MIN_RADIUS_M:g} to {MAX_RADIUS_M:g} m, got {radius!r}"
+            )
         if degree is not None and not (_positive_finite(degree) and degree < 180):
             return "degree_of_curve_deg", f"must be > 0 and < 180, got {degree!r}"
         return None
@@ -220,7 +238,8 @@ class Section:
         unknown = sorted(str(key) for key in data if key not in _FILE_FIELDS)
         if unknown:
             raise DataError(
-                f"{where}.{unknown[0]}: unknown field; fields are {', '.join(_FILE_FIELDS)}"
+                f"{where}.{field_name(unknown[0])}: unknown field; "
+                f"fields are {', '.join(_FILE_FIELDS)}"
             )
         if "type" not in data:
             raise DataError(f"{where}.type: required ({', '.join(SECTION_KINDS)})")
@@ -229,7 +248,7 @@ class Section:
         kind = data["type"]
         if kind not in SECTION_KINDS:
             raise DataError(
-                f"{where}.type: must be one of {', '.join(SECTION_KINDS)}, got {kind!r}"
+                f"{where}.type: must be one of {', '.join(SECTION_KINDS)}, got {shorten(kind)}"
             )
         values: dict[str, Any] = {"kind": kind, "direction": data.get("direction")}
         for name, optional in (
@@ -244,11 +263,14 @@ class Section:
                 values[name] = None
                 continue
             if isinstance(raw, bool) or not isinstance(raw, (int, float)):
-                raise DataError(f"{where}.{name}: must be a number, got {raw!r}")
-            values[name] = float(raw)
+                raise DataError(f"{where}.{name}: must be a number, got {shorten(raw)}")
+            number = number_or_nan(raw)
+            if isinstance(raw, int) and not math.isfinite(number):
+                raise DataError(f"{where}.{name}: must be a finite number, got {shorten(raw)}")
+            values[name] = number
         if values["direction"] is not None and not isinstance(values["direction"], str):
             raise DataError(
-                f"{where}.direction: must be 'left' or 'right', got {data['direction']!r}"
+                f"{where}.direction: must be 'left' or 'right', got {shorten(data['direction'])}"
             )
         try:
             return cls(**values)

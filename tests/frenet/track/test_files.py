@@ -190,6 +190,27 @@ SCHEMA_ERRORS = [
     (("start", "yaw"), 0.0, "start.yaw: unknown field"),
     (("speed",), 3.0, "speed: unknown field"),
     (("name",), "", "name: must be a non-empty string"),
+    # Numbers too large for a float, and physical ranges per field.
+    (("sections", 1, "length_m"), 10**400, "sections[1].length_m: must be a finite number, got 1"),
+    (("sections", 0, "length_m"), 1e9, "sections[0].length_m: must be at most 1e+06 m"),
+    (("sections", 2, "radius_m"), 10**400, "sections[2].radius_m: must be a finite number"),
+    (("sections", 2, "radius_m"), 1.0, "sections[2].radius_m: must be from 5 to 1e+08 m"),
+    (("gauge_m",), 10**400, "gauge_m: must be a finite number"),
+    (("gauge_m",), 5.0, "gauge_m: must be at most 3 m, got 5.0"),
+    (("cant_reference_m",), 10**400, "cant_reference_m: must be a number >= gauge_m"),
+    (("cant_reference_m",), 3.0, "cant_reference_m: must be at most twice gauge_m (2.87 m)"),
+    (("start", "x_m"), 1e308, "start.x_m: must be from -1e+08 to 1e+08, got 1e+308"),
+    (("start", "heading_rad"), 10**400, "start.heading_rad: must be a finite number"),
+    (
+        ("sections",),
+        [{"type": "tangent", "length_m": 1.0} for _ in range(5001)],
+        "sections: must hold at most 5000 sections, got 5001",
+    ),
+    (
+        ("sections",),
+        [{"type": "tangent", "length_m": 6e5} for _ in range(2)],
+        "sections: the track is 1.2e+06 m long, more than the limit of 1e+06 m (1000 km)",
+    ),
 ]
 
 
@@ -223,6 +244,22 @@ MEASURED_ERRORS = [
         "centreline: track 'm': smoothing_wavelength_m: must be > 0",
     ),
     (("pivot",), "low-rail", "pivot: unknown field"),
+    (("centreline", "x_m", 1), 10**400, "centreline.x_m[1]: must be a finite number, got 1"),
+    (
+        ("centreline", "x_m", 0),
+        1e308,
+        "centreline.x_m[0]: must be from -1e+08 to 1e+08, got 1e+308",
+    ),
+    (
+        ("centreline", "s_m", 5),
+        2e6,
+        "centreline: track 'm': s: the centreline is 2e+06 m long, more than the limit",
+    ),
+    (
+        ("smoothing_wavelength_m",),
+        1e7,
+        "centreline: track 'm': smoothing_wavelength_m: must be at most 1e+06 m",
+    ),
 ]
 
 
@@ -243,6 +280,33 @@ def test_measured_schema_errors_name_the_field(
     }
     with pytest.raises(DataError, match="^" + re.escape(f"survey.json: {message}")):
         track_from_dict(_set(document, path, value), source="survey.json")
+
+
+@pytest.mark.parametrize(
+    ("path", "value"),
+    [
+        (("sections", 1, "type"), "spiral" * 1000 + "\x00"),
+        (("sections", 1, "type"), 10**400),
+        (("sections", 2, "direction"), "\x1b[31m" * 200),
+        (("sections", 3, "\x00" * 300), 1.0),
+        (("pivot",), [f"low-rail-{index}" for index in range(1000)]),
+        (("version",), "\x07" * 1000),
+        (("name",), 12345678901234567890 * 10**200),
+    ],
+)
+@pytest.mark.parametrize("suffix", [".yaml", ".json"])
+def test_values_from_files_are_quoted_short_and_printable(
+    tmp_path: Path, path: tuple[Any, ...], value: Any, suffix: str
+) -> None:
+    document = _set(_seed_document(), path, value)
+    file = tmp_path / f"track{suffix}"
+    file.write_text(yaml.safe_dump(document) if suffix == ".yaml" else json.dumps(document))
+    with pytest.raises(DataError) as caught:
+        load_track(file)
+    message = str(caught.value)
+    assert message.startswith(f"{file}: ")
+    assert len(message) < len(str(file)) + 300
+    assert message.isprintable()
 
 
 def test_unreadable_files(tmp_path: Path) -> None:

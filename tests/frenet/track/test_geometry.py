@@ -265,3 +265,29 @@ def test_track_level_validation_names_the_field() -> None:
         Track([])
     with pytest.raises(DataError, match="gauge_m: must be > 0"):
         Track([Section("tangent", 1.0)], gauge_m=0.0)
+
+
+def test_track_size_and_ranges_are_bounded() -> None:
+    # A track is at most 1000 km long with at most 5000 sections: the piece and knot
+    # tables built along it stay bounded.
+    with pytest.raises(DataError, match=r"^track 'long': sections: the track is 1\.2e\+06 m long"):
+        Track([Section("tangent", 6e5), Section("tangent", 6e5)], name="long")
+    with pytest.raises(DataError, match="sections: must hold at most 5000 sections, got 5001"):
+        Track([Section("tangent", 1.0)] * 5001)
+    with pytest.raises(DataError, match="gauge_m: must be at most 3 m"):
+        Track([Section("tangent", 1.0)], gauge_m=3.5)
+    with pytest.raises(DataError, match=r"cant_reference_m: must be at most twice gauge_m"):
+        Track([Section("tangent", 1.0)], cant_reference_m=3.0)
+    with pytest.raises(DataError, match=r"start: position must be 3 numbers from -1e\+08"):
+        Track([Section("tangent", 1.0)], start_position_m=(1e300, 0.0, 0.0))
+    longest = Track([Section("tangent", 5e5), Section("spiral", 5e5, "left", radius_m=5e3)])
+    assert longest.length == 1e6
+
+
+def test_messages_quote_the_track_name_short_and_printable() -> None:
+    track = Track([Section("tangent", 10.0)], name="\x00\x1b[2J" * 500)
+    with pytest.raises(DataError) as caught:
+        track.evaluate([20.0])
+    assert str(caught.value).startswith("track '\\x00\\x1b[2J")
+    assert len(str(caught.value)) < 200
+    assert str(caught.value).isprintable()

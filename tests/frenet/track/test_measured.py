@@ -134,6 +134,30 @@ def test_csv_centreline(tmp_path: Path, survey) -> None:
             "x,y,z\n0,0,0\n1,0,0\n",
             "track 'bad': centreline must have shape (N, 3) with N >= 5, got (2, 3)",
         ),
+        # Header cells and values are quoted short and printable.
+        (
+            "s_m,x_m,y_m,\x00,cant_m\n0.0,\n",
+            "missing column 'z' (header: s_m, x_m, y_m, '\\x00', cant_m)",
+        ),
+        (
+            ",".join(f"c{index}" for index in range(20)) + ",x,y\n",
+            "missing column 'z' (header: c0, c1, c2, c3, c4, c5, c6, c7, …)",
+        ),
+        ("x,y,z\n0,0,0\n1,\x1b[2J,0\n", "line 3, column 'y': '\\x1b[2J' is not a number"),
+        # Coordinates, chainages and the length are bounded.
+        (
+            "s,x,y,z\n0,0,0,0\n5,5,0,0\n10,10,0,0\n15,15,0,0\n18446744073709551616,20,0,0\n",
+            "track 'bad': s holds a value beyond ±1e+08 m (first at sample 4)",
+        ),
+        (
+            "x,y,z\n0,0,0\n5,0,0\n10,-1e308,0\n15,0,0\n20,0,0\n",
+            "track 'bad': position holds a value beyond ±1e+08 m (first at sample 2)",
+        ),
+        (
+            "s,x,y,z\n0,0,0,0\n5,5,0,0\n10,10,0,0\n15,15,0,0\n2e6,20,0,0\n",
+            "track 'bad': s: the centreline is 2e+06 m long, more than the limit of 1e+06 m "
+            "(1000 km)",
+        ),
     ],
 )
 def test_csv_errors_name_the_line_and_column(tmp_path: Path, text: str, message: str) -> None:
@@ -154,3 +178,23 @@ def test_invalid_arrays_are_refused() -> None:
         MeasuredTrack(position)
     with pytest.raises(DataError, match="outside the track"):
         MeasuredTrack(np.column_stack([np.arange(6.0), np.zeros(6), np.zeros(6)])).evaluate([5.5])
+    line = np.column_stack([np.arange(6.0), np.zeros(6), np.zeros(6)])
+    with pytest.raises(DataError, match="gauge_m: must be at most 3 m"):
+        MeasuredTrack(line, gauge_m=4.0)
+    with pytest.raises(DataError, match=r"smoothing_wavelength_m: must be at most 1e\+06 m"):
+        MeasuredTrack(line, smoothing_wavelength_m=1e7)
+
+
+def test_spline_failures_are_data_errors() -> None:
+    # Chainages packed into 4e-300 m, then a 1e5 m jump: scipy's fit fails.
+    s = np.array([0.0, 1e-300, 2e-300, 3e-300, 4e-300, 1e5])
+    position = np.column_stack([np.arange(6.0), np.zeros(6), np.zeros(6)])
+    with pytest.raises(DataError, match=r"^track 'gap': x: cannot fit the smoothing spline \("):
+        MeasuredTrack(position, s, name="gap")
+    with pytest.raises(
+        DataError, match=r"smoothing_wavelength_m: 1000000\.0 m is too long for the"
+    ):
+        MeasuredTrack(position, s, smoothing_wavelength_m=1e6)
+    spread = np.array([0.0, 1e-12, 2e-12, 3e-12, 1e5, 1e6])
+    with pytest.raises(DataError, match="cannot fit the smoothing spline"):
+        MeasuredTrack(position, spread, name="gap")

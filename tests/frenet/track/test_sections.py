@@ -65,6 +65,15 @@ def test_section_end_values_are_signed_by_direction() -> None:
             "section: superelevation_m: must be >= 0",
         ),
         ({"kind": "tangent", "length_m": 5.0, "grade": 2.0}, "section: grade: must be a rise"),
+        ({"kind": "tangent", "length_m": 2e6}, "section: length_m: must be at most 1e+06 m"),
+        (
+            {"kind": "curve", "length_m": 5.0, "direction": "left", "radius_m": 1.0},
+            "section: radius_m: must be from 5 to 1e+08 m, got 1.0",
+        ),
+        (
+            {"kind": "curve", "length_m": 5.0, "direction": "left", "radius_m": 1e9},
+            "section: radius_m: must be from 5 to 1e+08 m, got 1000000000.0",
+        ),
     ],
 )
 def test_invalid_section_names_the_field(kwargs: dict, message: str) -> None:
@@ -86,3 +95,32 @@ def test_section_dict_round_trip_keeps_the_given_fields() -> None:
         "grade": 0.01,
     }
     assert Section.from_dict(data) == section
+
+
+@pytest.mark.parametrize(
+    ("data", "message"),
+    [
+        (
+            {"type": "tangent", "length_m": 10**400},
+            "t.yaml: sections[0].length_m: must be a finite number, got 1000",
+        ),
+        (
+            {"type": "curve", "length_m": 1.0, "direction": "left", "radius_m": -(10**400)},
+            "t.yaml: sections[0].radius_m: must be a finite number, got -1000",
+        ),
+        ({"type": "x" * 10_000, "length_m": 1.0}, "t.yaml: sections[0].type: must be one of"),
+        ({"type": "tangent", "length_m": 1.0, "\x00" * 100: 1}, "t.yaml: sections[0].'\\x00"),
+        (
+            {"type": "curve", "length_m": 1.0, "direction": "\x1b[2J" * 100, "radius_m": 9.0},
+            "t.yaml: sections[0].direction: must be 'left' or 'right', got '\\x1b[2J",
+        ),
+    ],
+)
+def test_section_from_dict_refuses_huge_numbers_and_quotes_values_short(
+    data: dict, message: str
+) -> None:
+    with pytest.raises(DataError) as caught:
+        Section.from_dict(data, where="t.yaml: sections[0]")
+    assert str(caught.value).startswith(message)
+    assert len(str(caught.value)) < 200
+    assert str(caught.value).isprintable()
