@@ -70,8 +70,9 @@ once (DataWarning) that an origin should be subtracted (a 300 m circle offset by
 still gives its radius within 0.01 % with ``auto``, though ``finite`` alone is ruined;
 offset by 1e14 m, the input's 1.6 cm resolution ruins ``auto`` too). A
 spline whose equations are singular in float64 (gaps many orders of magnitude longer
-than the other steps) is a DataError too, and a given spline ``cutoff_hz`` must lie
-between 0.5 / duration and 10 / mean step (UsageError).
+than the other steps, or a given cutoff far outside the plug-in's range of 1 / duration
+to 0.5 / mean step) is a DataError too, and a given spline ``cutoff_hz`` must lie
+between 1e-12 and 1e6 cycles per mean step (UsageError).
 
 Layout: this module is the front door; :mod:`._methods` holds the public methods and
 :data:`METHOD_TABLE`; :mod:`._noise` the noise estimate and the plug-in error model;

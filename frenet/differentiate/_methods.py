@@ -227,8 +227,8 @@ def spline(
         Position, velocity, acceleration and jerk, each (N, 3), and the choices made.
 
     Options:
-        cutoff_hz: Cutoff frequency in Hz (None: chosen from the noise), between
-            0.5 / duration and 10 / mean step.
+        cutoff_hz: Cutoff frequency in Hz (None: chosen from the noise), between 1e-12
+            and 1e6 cycles per mean step.
         noise_std_m: Position-noise std in m (None: :func:`estimate_noise`).
 
     Recorded ``velocity`` and ``acceleration`` are not used.
@@ -242,11 +242,11 @@ def spline(
     )
     cutoff_hz = _positive("spline", "cutoff_hz", opts["cutoff_hz"])
     if cutoff_hz is not None:
-        low, high = 0.5 / float(times[-1] - times[0]), 10.0 / _step(times)
+        low, high = 1e-12 / _step(times), 1e6 / _step(times)
         if not low <= cutoff_hz <= high:
             raise UsageError(
-                f"spline: cutoff_hz must lie between 0.5 / duration = {low:.3g} Hz and "
-                f"10 / step = {high:.3g} Hz for this record, got {cutoff_hz!r}"
+                f"spline: cutoff_hz must lie between 1e-12 and 1e6 cycles per mean step, "
+                f"{low:.3g} to {high:.3g} Hz for this record, got {cutoff_hz!r}"
             )
     x, origin = _centred(x)
     sigma, estimated = _noise_std("spline", times, x, opts["noise_std_m"])

@@ -69,9 +69,14 @@ def _spline_knots(t: FloatArray, cutoff: float) -> _Knots:
     return _Knots(float(t[0]), float(t[-1] - t[0]) / intervals, intervals, 0)
 
 
-def _uniform_table(knots: _Knots, derivative: int) -> FloatArray:
-    """Basis values (6, q) at the q samples of one interval on a uniform grid."""
-    u = np.arange(knots.per_interval) / knots.per_interval
+def _uniform_table(knots: _Knots, derivative: int, count: int) -> FloatArray:
+    """Basis values (6, c) at the first c = min(q, count) samples of an interval, uniform grid.
+
+    ``count`` is the number of samples: one interval may hold far more grid points than
+    there are samples (a cutoff period much longer than the record).
+    """
+    columns = min(knots.per_interval, count)
+    u = np.arange(columns) / knots.per_interval
     return _PIECES[derivative, ::-1] @ _powers(u) / knots.spacing**derivative
 
 
@@ -81,8 +86,9 @@ def _normal_equations(t: FloatArray, y: FloatArray, knots: _Knots) -> tuple[Floa
     gram = np.zeros((6, size))
     rhs = np.zeros((size, y.shape[1]))
     if knots.per_interval:
-        q, n = knots.per_interval, y.shape[0]
-        table = _uniform_table(knots, 0)
+        n = y.shape[0]
+        table = _uniform_table(knots, 0, n)
+        q = table.shape[1]  # the interval's samples (all of them when there is one interval)
         padded = np.zeros((knots.intervals * q, y.shape[1]))
         padded[:n] = y
         local = np.einsum("as,rsk->rak", table, padded.reshape(knots.intervals, q, -1))
@@ -177,7 +183,7 @@ def _spline_values(t: FloatArray, y: FloatArray, cutoff: float) -> tuple[FloatAr
     out = np.empty((4, n, k))
     if knots.per_interval:
         for d in range(4):
-            table = _uniform_table(knots, d)
+            table = _uniform_table(knots, d, n)
             values = np.einsum("as,rak->rsk", table, windows)
             out[d] = values.reshape(-1, k)[:n]
         return out, knots

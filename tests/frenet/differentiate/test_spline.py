@@ -34,17 +34,24 @@ def test_singular_spline_equations_are_a_data_error(monkeypatch: pytest.MonkeyPa
         differentiate(t, x, method="spline")
 
 
-@pytest.mark.parametrize("cutoff_hz", [1e-300, 1e-3, 1001.0, 1e300])
+@pytest.mark.parametrize("cutoff_hz", [1e-300, 1e-11, 1.01e8, 1e300])
 def test_cutoff_outside_its_range_is_a_usage_error(cutoff_hz: float) -> None:
-    t = sample_times(100.0, 2.0, jitter=False)  # range 0.25 Hz to 1000 Hz
-    with pytest.raises(UsageError, match=r"cutoff_hz must lie between .* 0\.25 Hz and .* 1e\+03"):
+    t = sample_times(100.0, 2.0, jitter=False)  # range 1e-10 Hz to 1e8 Hz
+    with pytest.raises(UsageError, match=r"cutoff_hz must lie between .* 1e-10 to 1e\+08 Hz"):
         differentiate(t, hunting(t)[0], method="spline", cutoff_hz=cutoff_hz)
 
 
-@pytest.mark.parametrize("jitter", [False, True])
-def test_cutoffs_at_the_ends_of_the_range_work(jitter: bool) -> None:
-    t = sample_times(100.0, 2.0, jitter=jitter)
-    duration = float(t[-1] - t[0])
-    for cutoff_hz in (0.5 / duration, 10.0 / (duration / (len(t) - 1))):
-        result = differentiate(t, hunting(t)[0], method="spline", cutoff_hz=cutoff_hz)
-        assert np.all(np.isfinite(result.jerk))
+def test_a_cutoff_period_far_beyond_the_record_is_a_data_error() -> None:
+    # 1.25e10 grid points per knot interval: the basis table was that long (ValueError).
+    t = sample_times(100.0, 2.0, jitter=False)
+    with pytest.raises(DataError, match="singular in float64"):
+        differentiate(t, hunting(t)[0], method="spline", cutoff_hz=1e-9)
+
+
+def test_one_knot_interval_longer_than_the_record_is_fitted() -> None:
+    # The analysis probes 64 end samples with the whole record's cutoff: 87 grid points
+    # per interval here, so the table covers the 64 samples only.
+    t = sample_times(50.0, 1.26, jitter=False)
+    result = differentiate(t, hunting(t)[0], method="spline", cutoff_hz=0.0719)
+    assert result.parameters["knot_intervals"] == 1
+    assert np.all(np.isfinite(result.jerk))
