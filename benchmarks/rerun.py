@@ -13,9 +13,10 @@ same rows: the temporal columns ``save_rrd`` wrote (read back from its file, unt
 as they are to a new ``.rrd`` file with one ``send_columns`` per entity path, then flushed;
 no statics, blueprint, fsync or move. The fsync of that file is timed on its own and said.
 
-Reported: the medians (and spread) of ``--rounds`` alternating runs of each and their
-ratio, file size, rows per entity kind, and what was decimated. ``--full`` also times a
-recording with every sample of every series (no envelope) for comparison.
+Reported: the medians (and spread) of ``--rounds`` alternating runs of each, in wall and
+process CPU time, and their ratios; file size, rows per entity kind, and what was
+decimated. ``--full`` also times a recording with every sample of every series (no
+envelope) for comparison.
 
 ``--live`` measures the live logger's cost in a synthetic integration loop (a 3-body,
 18-state RK4 step of a damped oscillator chain per iteration, about 50 µs): the loop's wall
@@ -192,11 +193,15 @@ def read_columns(path: Path) -> list[EntityColumns]:
     return found
 
 
-def send_minimal(columns: list[EntityColumns], path: Path) -> float:
-    """Send ``columns`` to a new ``.rrd`` file with one ``send_columns`` each; wall time in s."""
+def send_minimal(columns: list[EntityColumns], path: Path) -> tuple[float, float]:
+    """Send ``columns`` to a new ``.rrd`` file with one ``send_columns`` each.
+
+    Returns:
+        Wall time and process CPU time (all threads) in s.
+    """
     import rerun as rr
 
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     recording = rr.RecordingStream("frenet-benchmark")
     recording.save(path)
     for entity in columns:
@@ -214,7 +219,7 @@ def send_minimal(columns: list[EntityColumns], path: Path) -> float:
         recording.send_columns(entity.path, indexes=indexes, columns=data)
     recording.flush()
     recording.disconnect()
-    return time.perf_counter() - start
+    return time.perf_counter() - start, time.process_time() - cpu
 
 
 def fsync_s(path: Path) -> float:
@@ -233,32 +238,46 @@ def _spread(values: list[float]) -> str:
 
 
 def compare(results: BenchResults, directory: Path, rounds: int) -> None:
-    """Alternate ``save_rrd`` and the minimal ``send_columns`` of the same rows; print medians."""
+    """Alternate ``save_rrd`` and the minimal ``send_columns`` of the same rows; print medians.
+
+    Wall times, and process CPU times (every thread, the SDK's encoder included), which a
+    busy machine disturbs less.
+    """
     options = RerunOptions()
     reference = directory / "reference.rrd"
     save_rrd(results, reference, options=options, progress=False)
     columns = read_columns(reference)
     reference.unlink()
-    saved: list[float] = []
-    minimal: list[float] = []
-    synced: list[float] = []
+    times: dict[str, list[float]] = {"save": [], "minimal": [], "fsync": []}
+    cpu: dict[str, list[float]] = {"save": [], "minimal": []}
     for round_ in range(rounds):
         path = directory / f"save_{round_}.rrd"
-        start = time.perf_counter()
+        start, started = time.perf_counter(), time.process_time()
         save_rrd(results, path, options=options, progress=False)
-        saved.append(time.perf_counter() - start)
+        times["save"].append(time.perf_counter() - start)
+        cpu["save"].append(time.process_time() - started)
         path.unlink()
         path = directory / f"minimal_{round_}.rrd"
-        minimal.append(send_minimal(columns, path))
-        synced.append(fsync_s(path))
+        wall, spent = send_minimal(columns, path)
+        times["minimal"].append(wall)
+        cpu["minimal"].append(spent)
+        times["fsync"].append(fsync_s(path))
         path.unlink()
-    ratio = statistics.median(saved) / statistics.median(minimal)
+    median = {name: statistics.median(values) for name, values in times.items()}
     rows = sum(len(entity.time_ns) for entity in columns)
-    print(f"save_rrd, {rounds} rounds alternating with the minimal send_columns:")
-    print(f"  save_rrd:             {_spread(saved)}")
-    print(f"  minimal send_columns: {_spread(minimal)} ({len(columns)} entities, {rows} rows)")
-    print(f"  ratio of medians:     {ratio:.2f}")
-    print(f"  (fsync of the minimal file, not in it: {_spread(synced)})")
+    print(f"save_rrd, {rounds} rounds alternating with the minimal send_columns of the same rows:")
+    print(f"  save_rrd:             {_spread(times['save'])}, CPU {_spread(cpu['save'])}")
+    print(
+        f"  minimal send_columns: {_spread(times['minimal'])}, CPU {_spread(cpu['minimal'])} "
+        f"({len(columns)} entities, {rows} rows)"
+    )
+    print(f"  fsync of its file:    {_spread(times['fsync'])} (save_rrd fsyncs before its move)")
+    print(
+        f"  ratio of medians: {median['save'] / median['minimal']:.2f} "
+        f"(CPU {statistics.median(cpu['save']) / statistics.median(cpu['minimal']):.2f}; "
+        f"{median['save'] / (median['minimal'] + median['fsync']):.2f} against the minimal "
+        "with its fsync)"
+    )
 
 
 def run(results: BenchResults, options: RerunOptions, directory: Path, label: str) -> None:
