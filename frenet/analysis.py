@@ -22,7 +22,7 @@ import pandas as pd
 from numpy.typing import ArrayLike
 
 from frenet.differentiate import Derivatives, differentiate
-from frenet.errors import DataWarning, UsageError
+from frenet.errors import DataError, DataWarning, UsageError
 from frenet.forces import (
     BALANCE_SPEED_CEILING_MPS,
     STANDARD_GRAVITY_MPS2,
@@ -588,6 +588,16 @@ def sample_noise(derivatives: Derivatives) -> SampleNoise:
     return SampleNoise(values[0], values[1], values[2])
 
 
+def _body_source(trajectory: Trajectory) -> str:
+    """Where a body's data came from, for messages: ``body 'x' (topic /odom, file log.mcap)``."""
+    facts = [
+        f"{label} {trajectory.metadata[key]}"
+        for key, label in (("topic", "topic"), ("source", "file"))
+        if trajectory.metadata.get(key)
+    ]
+    return f"body {trajectory.name!r}" + (f" ({', '.join(facts)})" if facts else "")
+
+
 def analyze_body(
     trajectory: Trajectory, options: AnalysisOptions, track: TrackModel | None = None
 ) -> BodyAnalysis:
@@ -601,14 +611,17 @@ def analyze_body(
     Returns:
         The intermediate arrays of that body.
     """
-    derivatives = differentiate(
-        trajectory.t,
-        trajectory.position,
-        method=options.smoothing,
-        velocity=trajectory.velocity,
-        acceleration=trajectory.acceleration,
-        **options.smoothing_options,
-    )
+    try:
+        derivatives = differentiate(
+            trajectory.t,
+            trajectory.position,
+            method=options.smoothing,
+            velocity=trajectory.velocity,
+            acceleration=trajectory.acceleration,
+            **options.smoothing_options,
+        )
+    except DataError as error:  # name the body (and its topic and file) the data came from
+        raise DataError(f"{_body_source(trajectory)}: {error}") from None
     frame = frenet_frame(
         derivatives.velocity,
         derivatives.acceleration,

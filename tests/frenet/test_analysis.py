@@ -475,3 +475,18 @@ def test_noise_rule_options_are_taken_and_recorded() -> None:
     assert shares[1] > shares[0] + 0.2
     assert loose.metadata["options"]["curvature_tolerance"] == 0.5
     assert strict.metadata["options"]["balance_speed_ceiling_mps"] == 160.0
+
+
+def test_a_body_too_short_to_differentiate_is_named_with_its_topic_and_file() -> None:
+    t = np.arange(5) * 0.1
+    body = Trajectory(
+        name="amcl",
+        t=t,
+        position=np.c_[t, t, t],
+        metadata={"topic": "/amcl_pose", "source": "nav.mcap"},
+    )
+    with pytest.raises(frenet.DataError) as caught:
+        frenet.analyze(body)
+    assert str(caught.value).startswith(
+        "body 'amcl' (topic /amcl_pose, file nav.mcap): differentiate (auto): needs at least 7"
+    )
