@@ -5,8 +5,8 @@ closest centreline point, seed 6.3); the offsets are ``(p − c(s))·L`` (latera
 to the left in the banked track plane) and ``(p − c(s))·U`` (vertical, along the track
 normal). Method, vectorised over the points:
 
-1. Nearest knot of a centreline table (knots every ≤ 5 m and at every joint, closer where
-   the track is tight) by a KD-tree.
+1. Nearest knot of a centreline table (knots every ≤ 2 m and at every joint, closer where
+   the track is tight, at most a million of them) by a KD-tree.
 2. Newton iterations on the second-order Taylor model of c(s) at that knot.
 3. Newton steps on the exact geometry (:meth:`TrackModel.evaluate`) until the step is
    below 1e-7 m (at most 4; points that have converged drop out).
@@ -21,11 +21,13 @@ are not extrapolated: their chainage is NaN, their offsets are measured in the e
 cross-section plane, and one :class:`~frenet.errors.DataWarning` says how many samples and
 how many metres lie beyond each end. A point farther than ``max_offset_m`` (default
 2.5 m, measured as hypot(lateral, vertical)) from the centreline is refused with a
-:class:`~frenet.errors.DataError` naming the first such sample and its distance.
+:class:`~frenet.errors.DataError` naming the first such sample and its distance; so is a
+point too far for the KD-tree's squared distances (beyond about 1e154 m).
 """
 
 from __future__ import annotations
 
+import math
 import warnings
 import weakref
 from dataclasses import dataclass
@@ -34,7 +36,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from frenet.errors import DataError, DataWarning
+from frenet.errors import DataError, DataWarning, shorten
 from frenet.geometry import rowdot
 from frenet.track.base import (
     FloatArray,
@@ -57,6 +59,9 @@ _MODEL_ITERATIONS = 2
 _EXACT_ITERATIONS = 4
 _CONVERGED_M = 1e-4  # offsets then err by ≲ step·|offset|·|dL/ds| < 1e-6 m
 _END_TOLERANCE_M = 1e-6
+#: Most knots in a table (about 100 MB with the KD-tree), and most points surveyed for the
+#: curvature: a longer track gets wider spacings.
+_MAX_KNOTS = 1_000_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -82,26 +87,57 @@ def _table(track: TrackModel) -> _Table:
     from scipy.spatial import cKDTree
 
     length = track.length
-    survey = np.linspace(0.0, length, max(int(np.ceil(length)), 1) + 1)
-    kappa = float(np.max(np.abs(track.evaluate(survey).curvature_1pm)))
+    survey = np.linspace(0.0, length, _count(length, 1.0) + 1)
+    with np.errstate(divide="ignore", invalid="ignore"):  # told below, in one line
+        kappa = max(
+            float(np.max(np.abs(track.evaluate(survey[rows]).curvature_1pm)))
+            for rows in chunked(len(survey))
+        )
+    if not math.isfinite(kappa):
+        raise DataError(
+            f"track {shorten(track.name)}: the centreline's plan direction vanishes somewhere "
+            "(its curvature is not finite); points cannot be projected onto it"
+        )
     spacing = (
         _KNOT_SPACING_M
         if kappa == 0
         else float(np.clip(_KNOT_TURN_RAD / kappa, _MIN_KNOT_SPACING_M, _KNOT_SPACING_M))
     )
-    uniform = np.linspace(0.0, length, max(int(np.ceil(length / spacing)), 1) + 1)
+    uniform = np.linspace(0.0, length, _count(length, spacing) + 1)
     knots = np.unique(np.concatenate([uniform, track.section_starts_m]))
-    state = track.evaluate(knots)
+    position, d1, d2 = (np.empty((len(knots), 3)) for _ in range(3))
+    for rows in chunked(len(knots)):
+        state = track.evaluate(knots[rows])
+        position[rows], d1[rows], d2[rows] = (
+            state.position,
+            state.dposition_ds,
+            state.d2position_ds2,
+        )
     table = _Table(
         knots,
-        state.position,
-        state.dposition_ds,
-        state.d2position_ds2,
-        cKDTree(state.position),
+        position,
+        d1,
+        d2,
+        cKDTree(position),
         2.0 * float(np.max(np.diff(knots), initial=spacing)),
     )
     _TABLES[track] = table
     return table
+
+
+def _count(length: float, spacing: float) -> int:
+    """Return the number of intervals of at most ``spacing`` m over ``length`` m, 1 to a million.
+
+    Args:
+        length: Track length in m.
+        spacing: Largest interval in m.
+    """
+    return int(np.clip(np.ceil(length / spacing), 1, _MAX_KNOTS))
+
+
+def _metres(distance: float) -> str:
+    """Return a distance in m for a message: two decimals, or three digits when huge."""
+    return f"{distance:.2f}" if distance < 1e6 else f"{distance:.3g}"
 
 
 def _newton_slope(residual: FloatArray, d1: FloatArray, d2: FloatArray) -> FloatArray:
@@ -185,7 +221,7 @@ def project(
     Raises:
         DataError: If the points are not (N, 3) finite numbers, or one lies farther than
             ``max_offset_m`` from the centreline ("sample 120 is 5.00 m from the track
-            centreline (limit 2.5 m)").
+            centreline (limit 2.5 m)"), or the track's curvature is not finite somewhere.
 
     Warns:
         DataWarning: If some points lie beyond the track ends (they get NaN chainage).
@@ -198,7 +234,17 @@ def project(
         raise DataError(f"sample {int(np.argmax(bad))} holds NaN or inf; it cannot be projected")
     table = _table(track)
     count = len(array)
-    _, knot = table.tree.query(array, workers=-1)
+    knot_distance, knot = table.tree.query(array, workers=-1)
+    lost = ~np.isfinite(knot_distance)  # the squared distance overflowed
+    if lost.any():
+        index = int(np.argmax(lost))
+        # Far beyond the track's extent: the distance to any knot is the distance to it.
+        residual = array[index] - table.position[0]
+        far_m = float(np.hypot(np.hypot(residual[0], residual[1]), residual[2]))
+        raise DataError(
+            f"sample {index} is about {_metres(far_m)} m from the track centreline "
+            f"(limit {max_offset_m:g} m)"
+        )
     model_s = np.empty(count)
     for rows in chunked(count):
         model_s[rows] = _model_chainage(table, array[rows], knot[rows])
@@ -231,7 +277,7 @@ def project(
         extra = int(far.sum()) - 1
         more = f"; {extra} more samples exceed it" if extra else ""
         raise DataError(
-            f"sample {index} is {distance[index]:.2f} m from the track centreline "
+            f"sample {index} is {_metres(distance[index])} m from the track centreline "
             f"(limit {max_offset_m:g} m){more}"
         )
     inside_all = side == 0
@@ -248,9 +294,11 @@ def _warn_beyond(track: TrackModel, side: NDArray[np.int8], beyond: FloatArray) 
     for end, where in ((-1, "before its start"), (1, "after its end")):
         mask = side == end
         if mask.any():
-            parts.append(f"{int(mask.sum())} samples {where} (up to {np.max(beyond[mask]):.2f} m)")
+            parts.append(
+                f"{int(mask.sum())} samples {where} (up to {_metres(np.max(beyond[mask]))} m)"
+            )
     warnings.warn(
-        f"track {track.name!r}: {' and '.join(parts)} are outside the track; "
+        f"track {shorten(track.name)}: {' and '.join(parts)} are outside the track; "
         "their track coordinates are NaN",
         DataWarning,
         stacklevel=3,

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from frenet.errors import DataError, DataWarning
-from frenet.track import Section, Track, project
+from frenet.track import MeasuredTrack, Section, Track, project
 
 
 def _body_path(track: Track, s: np.ndarray, lateral: np.ndarray, height: np.ndarray) -> np.ndarray:
@@ -139,3 +139,40 @@ def test_bad_points_are_refused(seed: Track) -> None:
     points[2, 1] = np.nan
     with pytest.raises(DataError, match="sample 2 holds NaN"):
         project(seed, points)
+
+
+def test_points_too_far_for_the_tree_are_refused(seed: Track) -> None:
+    # Beyond ~1e154 m the KD-tree's squared distance overflows (no nearest knot).
+    points = np.zeros((4, 3))
+    points[:, 0] = [10.0, 20.0, 30.0, 1e160]
+    with pytest.raises(
+        DataError, match=r"^sample 3 is about 1e\+160 m from the track centreline \(limit 2\.5 m\)$"
+    ):
+        project(seed, points)
+    points[3] = [-1e300, 1e300, 1e300]
+    with pytest.raises(DataError, match=r"^sample 3 is about 1\.73e\+300 m from the track"):
+        project(seed, points)
+    points[3] = [0.0, 1e100, 0.0]
+    with pytest.raises(DataError, match=r"^sample 3 is 1e\+100 m from the track centreline"):
+        project(seed, points)
+
+
+def test_knot_table_is_bounded(seed: Track, monkeypatch: pytest.MonkeyPatch) -> None:
+    from frenet.track import projection
+
+    s = np.linspace(0.0, 300.0, 301)
+    points = _body_path(seed, s, np.full(len(s), 0.3), np.full(len(s), 0.2))
+    monkeypatch.setattr(projection, "_MAX_KNOTS", 40)
+    coarse = Track(seed.sections, cant_reference_m=1.435, cant_rule="tangent")  # a new table
+    result = project(coarse, points)
+    assert len(projection._table(coarse).s) <= 40 + 1 + len(seed.section_starts_m)
+    np.testing.assert_allclose(result.lateral_offset_m, 0.3, atol=1e-6)
+    np.testing.assert_allclose(result.s_track_m, s, atol=1e-3)
+
+
+def test_centreline_without_plan_direction_is_refused() -> None:
+    shaft = MeasuredTrack(
+        np.column_stack([np.zeros(6), np.zeros(6), np.arange(6.0)]), np.arange(6.0), name="shaft"
+    )
+    with pytest.raises(DataError, match=r"^track 'shaft': the centreline's plan direction"):
+        project(shaft, np.zeros((1, 3)))
