@@ -276,9 +276,13 @@ class McapFile:
         if data[: len(MAGIC)] != MAGIC:
             raise DataError(f"{path}: not an MCAP file (bad magic bytes)")
         source = cls(path=path, data=data)
-        if not source._read_summary():
-            source._scan()
-        source._check_data_end()
+        try:
+            if not source._read_summary():
+                source._scan()
+            source._check_data_end()
+        except BaseException:
+            source.close()
+            raise
         import warnings
 
         from frenet.errors import DataWarning

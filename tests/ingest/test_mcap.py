@@ -817,3 +817,18 @@ def test_attachment_failing_its_crc_is_a_warning(tmp_path: Path) -> None:
         for w in caught
     )
     assert back["wheelset/odom"].mass is None
+
+
+def test_file_refused_while_opening_is_released(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    data = bytearray(plain_file(tmp_path).read_bytes())
+    data[summary_start(data) + 20] ^= 0x01
+    broken = tmp_path / "bad.mcap"
+    broken.write_bytes(bytes(data))
+    closed: list[bool] = []
+    close = McapFile.close
+    monkeypatch.setattr(McapFile, "close", lambda self: closed.append(True) or close(self))
+    with pytest.raises(DataError):
+        McapFile.open(broken)
+    assert closed == [True]
