@@ -8,36 +8,43 @@ Schema, version 1 (a designed track has ``sections``, a measured one ``centrelin
     format: frenet-track        # required
     version: 1                  # required
     name: seed-300m             # optional; default: the file stem, else "track"
-    gauge_m: 1.435              # optional, > 0; default 1.435
-    cant_reference_m: 1.5       # optional, >= gauge_m: rail-head centre distance over which
-                                #   the superelevation is measured; default gauge_m + 0.065
+    gauge_m: 1.435              # optional, > 0 and <= 3; default 1.435
+    cant_reference_m: 1.5       # optional, gauge_m to 2 gauge_m: rail-head centre distance over
+                                #   which the superelevation is measured; default gauge_m + 0.065
     cant_rule: sine             # optional: sine (sin φ_t = h/b, default) or tangent
                                 #   (tan φ_t = h/b, the seed's eq. 6.2)
     # designed track
     pivot: low-rail             # optional: low-rail (default) | centreline
     start:                      # optional; all fields default to 0
-      x_m: 0.0                  #   design-profile position of the start, m
+      x_m: 0.0                  #   design-profile position of the start, m, within ±1e8
       y_m: 0.0
       z_m: 0.0
       heading_rad: 0.0          #   start heading, rad, 0 = +x, positive to the left
-    sections:                   # one or more, in running order
+    sections:                   # 1 to 5000, in running order, at most 1e6 m (1000 km) in all
       - type: tangent           # tangent | spiral | curve
         length_m: 30.0          # > 0, plan length
       - type: spiral            # ramps from the previous end values to these
         length_m: 60.0
         direction: left         # left | right; required where curved or superelevated
-        radius_m: 582.0         # end radius > 0 (or degree_of_curve_deg, arc definition);
+        radius_m: 582.0         # end radius, 5 to 1e8 (or degree_of_curve_deg, arc definition);
                                 #   omitted on a spiral: ends on a tangent
         superelevation_m: 0.0762  # end superelevation >= 0, < gauge_m; default 0
         grade: 0.0              # end grade, rise over run, |grade| <= 0.2; default: keep
     # measured track (instead of pivot, start and sections)
-    smoothing_wavelength_m: null  # optional, > 0; null: cross-validation
+    smoothing_wavelength_m: null  # optional, > 0 and <= 1e6; null: cross-validation
     centreline:
-      s_m: [0.0, 0.5, ...]      # optional, strictly increasing
-      x_m: [...]                # required, same length, at least 5 samples
+      s_m: [0.0, 0.5, ...]      # optional, strictly increasing, spanning at most 1e6 m
+      x_m: [...]                # required, same length, at least 5 samples; s, x, y, z
+                                #   within ±1e8 m
       y_m: [...]
       z_m: [...]
       cant_m: [...]             # optional signed superelevation (+: right rail raised)
+
+Numbers must be finite floats (integers too large for a float are refused); the limits
+are :data:`~frenet.track.base.MAX_TRACK_LENGTH_M`, :data:`~frenet.track.base.MAX_SECTIONS`,
+:data:`~frenet.track.base.MAX_COORDINATE_M`, :data:`~frenet.track.base.MAX_GAUGE_M` and the
+radii of :mod:`frenet.track.sections`. Values quoted in messages are shortened and escaped
+(:func:`frenet.errors.shorten`).
 
 Sections are documented in :mod:`frenet.track.sections`, the pivot in
 :mod:`frenet.track.geometry`, the measured centreline (and its CSV layout) in
@@ -52,7 +59,7 @@ import os
 from pathlib import Path
 from typing import Any
 
-from frenet.errors import DataError, UsageError
+from frenet.errors import DataError, UsageError, shorten
 from frenet.fileio import atomic_path, write_json
 from frenet.track.base import TrackModel
 from frenet.track.document import FORMAT, VERSION, read_header
@@ -105,7 +112,8 @@ def load_track(path: str | os.PathLike[str]) -> TrackModel:
     suffix = target.suffix.lower()
     if suffix not in TRACK_SUFFIXES:
         raise UsageError(
-            f"{where}: unknown track file type {suffix!r}; use one of {', '.join(TRACK_SUFFIXES)}"
+            f"{where}: unknown track file type {shorten(suffix)}; "
+            f"use one of {', '.join(TRACK_SUFFIXES)}"
         )
     if suffix == ".csv":
         return MeasuredTrack.from_csv(target)

@@ -10,7 +10,9 @@ linearly from the previous section's end values to its own:
 * ``curve``: circular curve of constant radius, superelevation and grade.
 
 The radius is given either as ``radius_m`` or as a degree of curve
-``degree_of_curve_deg`` (arc definition, ``R = 5729.578 ft / D``, so 3° is 582.1 m).
+``degree_of_curve_deg`` (arc definition, ``R = 5729.578 ft / D``, so 3° is 582.1 m), from
+:data:`MIN_RADIUS_M` (5 m) to :data:`MAX_RADIUS_M` (1e8 m); a section is at most
+:data:`~frenet.track.base.MAX_TRACK_LENGTH_M` (1000 km) long.
 ``direction`` (``"left"`` or ``"right"``, seen travelling towards increasing s) fixes
 the sign of the curvature and of the superelevation: left-hand curvature is positive,
 and a positive signed superelevation raises the right rail (the outer rail of a left

@@ -364,3 +364,12 @@ def test_cant_convention_travels_in_files_and_recordings(tmp_path: Path, seed: T
     bad = {**seed.to_dict(), "cant_rule": "cosine"}
     with pytest.raises(DataError, match=r"^track: cant_rule: must be one of sine, tangent"):
         track_from_dict(bad)
+
+
+def test_unknown_suffix_is_quoted_short_and_printable(tmp_path: Path) -> None:
+    with pytest.raises(UsageError) as caught:
+        load_track(tmp_path / ("track." + "\x1b[2J" * 50))
+    quoted = str(caught.value).partition("unknown track file type ")[2]
+    assert quoted.startswith("'.\\x1b[2j")
+    assert len(quoted) < 150
+    assert quoted.isprintable()
