@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import os
-from collections.abc import Iterator
-
 import pytest
 
 import frenet
@@ -13,18 +10,6 @@ from frenet.sim import contact_tables, simulate
 from frenet.sim.contact import ContactTables
 from frenet.track import Section, Track
 from frenet.trajectory import Recording
-
-
-@pytest.fixture(scope="session", autouse=True)
-def _private_cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
-    """Contact tables cached in a temporary folder, never in the user's home."""
-    previous = os.environ.get("FRENET_CACHE")
-    os.environ["FRENET_CACHE"] = str(tmp_path_factory.mktemp("frenet-cache"))
-    yield
-    if previous is None:
-        del os.environ["FRENET_CACHE"]
-    else:
-        os.environ["FRENET_CACHE"] = previous
 
 
 @pytest.fixture(scope="session")
