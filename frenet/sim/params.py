@@ -34,11 +34,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from frenet.errors import DataError, FrenetError, UsageError
+from frenet.errors import DataError, FrenetError, UsageError, shorten
 from frenet.fileio import read_document
 
 __all__ = [
+    "PHYSICAL_RANGES",
     "UNITS",
+    "UNIT_RANGES",
     "UNIT_SUFFIXES",
     "Parameter",
     "ParameterTable",
@@ -98,12 +100,65 @@ _KNOWN: frozenset[str] = frozenset(key for factors in _FACTORS.values() for key 
 _NUMBER_UNIT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
 
 
+def _quoted(value: Any) -> str:
+    """``value`` short and printable for a message; huge integers by their size."""
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 256:
+        return f"an integer of about {int(value.bit_length() * math.log10(2)) + 1} digits"
+    return shorten(value)
+
+
 def unit_of(name: str) -> str:
     """Return the canonical unit of a parameter from its name ("" if dimensionless)."""
     for suffix in sorted(UNIT_SUFFIXES, key=len, reverse=True):
         if name.endswith(suffix):
             return UNIT_SUFFIXES[suffix]
     return ""
+
+
+#: Physical range (smallest, largest) in SI of a parameter, by exact name and else by
+#: its unit; a parameter's own bounds (a positive mass) narrow it further. Values outside
+#: are refused before anything is simulated: no bogie part weighs 200 t, no coefficient of
+#: friction exceeds 2, and a recording rate above 10 kHz or a gravity of 2^64 m/s2 only
+#: exhausts memory or time.
+PHYSICAL_RANGES: dict[str, tuple[float, float]] = {
+    "friction": (0.0, 2.0),
+    "wheel_rail_friction": (0.0, 2.0),
+    "wedge_friction": (0.0, 2.0),
+    "lenoir_friction": (0.0, 2.0),
+    "rtol": (1e-10, 0.1),
+    "rail_inclination": (0.0, 0.25),
+    "springs_per_side": (1.0, 20.0),
+    "springs_per_axle_box": (1.0, 20.0),
+    "gravity_mps2": (0.1, 30.0),
+    "sample_rate_hz": (0.1, 1e4),
+    "duration_s": (0.0, 1e5),
+    "max_step_s": (0.0, 10.0),
+    "start_m": (0.0, 1e6),
+    "lateral_offset_m": (-0.1, 0.1),
+    "overlap_limit_m": (0.0, 0.05),
+    "yaw_rad": (-0.1, 0.1),
+    "lateral_velocity_mps": (-10.0, 10.0),
+    "friction_velocity_mps": (0.0, 1.0),
+    "yaw_rate_radps": (-10.0, 10.0),
+    "spin_deviation_radps": (-100.0, 100.0),
+}
+
+#: Physical range by canonical unit, for parameters not in :data:`PHYSICAL_RANGES`.
+UNIT_RANGES: dict[str, tuple[float, float]] = {
+    "kg": (0.0, 2e5),
+    "kg m2": (0.0, 1e6),
+    "N/m": (0.0, 1e10),
+    "N s/m": (0.0, 1e8),
+    "N": (-1e7, 1e7),
+    "m": (0.0, 20.0),
+    "s": (0.0, 1e5),
+    "Hz": (0.0, 1e4),
+    "m/s": (-150.0, 150.0),
+    "m/s2": (0.0, 100.0),
+    "rad": (-math.pi, math.pi),
+    "rad/s": (-1e3, 1e3),
+    "": (0.0, 1e3),
+}
 
 
 @dataclass(frozen=True)
@@ -135,6 +190,27 @@ class Parameter:
         """Canonical unit ("" for dimensionless numbers and for text)."""
         return "" if self.kind == "text" else unit_of(self.name)
 
+    def limits(self) -> tuple[float, bool, float]:
+        """Return ``(low, strict, high)``: the admissible numbers in SI.
+
+        The parameter's own bounds within its physical range (:data:`PHYSICAL_RANGES`,
+        else :data:`UNIT_RANGES`); ``strict`` means the number must exceed ``low``.
+        """
+        low, high = PHYSICAL_RANGES.get(self.name) or UNIT_RANGES[self.unit]
+        strict = self.strict
+        if low > self.minimum or (low == self.minimum and not self.strict):
+            strict = False
+        else:
+            low = self.minimum
+        if self.maximum is not None:
+            high = min(high, self.maximum)
+        return low, strict, high
+
+    def range_text(self) -> str:
+        """The admissible numbers in words, e.g. ``"> 0 and ≤ 200000"`` (canonical unit)."""
+        low, strict, high = self.limits()
+        return f"{'>' if strict else '≥'} {low:g} and ≤ {high:g}"
+
     def coerce(self, value: Any, where: str, error: type[FrenetError]) -> Any:
         """Return the SI value of ``value`` for this parameter.
 
@@ -152,30 +228,39 @@ class Parameter:
             raise error(f"{where}: a value is required")
         if self.kind == "text":
             if not isinstance(value, str) or not value.strip():
-                raise error(f"{where}: expected text, got {value!r}")
+                raise error(f"{where}: expected text, got {_quoted(value)}")
             return value.strip()
         number = self._number(value, where, error)
         if self.kind == "integer":
             if number != round(number):
-                raise error(f"{where}: expected a whole number, got {value!r}")
+                raise error(f"{where}: expected a whole number, got {_quoted(value)}")
             number = float(round(number))
         low_ok = number > self.minimum if self.strict else number >= self.minimum
         if not low_ok:
             relation = "greater than" if self.strict else "at least"
-            raise error(f"{where}: must be {relation} {self.minimum:g}, got {value!r}")
+            raise error(f"{where}: must be {relation} {self.minimum:g}, got {_quoted(value)}")
         if self.maximum is not None and number > self.maximum:
-            raise error(f"{where}: must be at most {self.maximum:g}, got {value!r}")
+            raise error(f"{where}: must be at most {self.maximum:g}, got {_quoted(value)}")
+        low, strict, high = self.limits()
+        if not (number > low if strict else number >= low) or number > high:
+            unit = f" {self.unit}" if self.unit else ""
+            raise error(
+                f"{where}: {_quoted(value)} is outside the physical range {self.range_text()}{unit}"
+            )
         return int(number) if self.kind == "integer" else number
 
     def _number(self, value: Any, where: str, error: type[FrenetError]) -> float:
         if isinstance(value, bool):
-            raise error(f"{where}: expected a number, got {value!r}")
+            raise error(f"{where}: expected a number, got {_quoted(value)}")
         if isinstance(value, (int, float)):
-            number = float(value)
+            try:
+                number = float(value)
+            except OverflowError:
+                raise error(f"{where}: {_quoted(value)} is too large for any parameter") from None
         elif isinstance(value, str):
             match = _NUMBER_UNIT.match(value)
             if match is None:
-                raise error(f"{where}: {value!r} is not a number (optionally with a unit)")
+                raise error(f"{where}: {_quoted(value)} is not a number (optionally with a unit)")
             number = float(match.group(1))
             unit = match.group(2)
             if unit:
@@ -183,7 +268,7 @@ class Parameter:
         else:
             raise error(f"{where}: expected a number, got {type(value).__name__}")
         if not math.isfinite(number):
-            raise error(f"{where}: must be finite, got {value!r}")
+            raise error(f"{where}: must be finite, got {_quoted(value)}")
         return number
 
     def _factor(self, unit: str, where: str, error: type[FrenetError]) -> float:
@@ -197,7 +282,8 @@ class Parameter:
         if key in _KNOWN:
             accepted = ", ".join(repr(u) for u in spellings) or "no unit"
             raise error(
-                f"{where}: unit {unit!r} does not fit a value in {kind} (accepted: {accepted})"
+                f"{where}: unit {shorten(unit)} does not fit a value in {kind} "
+                f"(accepted: {accepted})"
             )
         # Close: the same letters in another case, then similar spellings.
         lowered: dict[str, list[str]] = {}
@@ -210,7 +296,7 @@ class Parameter:
         listed = ", ".join(repr(u) for u in (close or spellings)) or "no unit"
         which = "close accepted units" if close else "accepted"
         raise error(
-            f"{where}: unknown unit {unit!r} for a value in {kind} ({which}: {listed}{case})"
+            f"{where}: unknown unit {shorten(unit)} for a value in {kind} ({which}: {listed}{case})"
         )
 
 
@@ -245,7 +331,7 @@ class ParameterTable:
             return self.parameters[key]
         close = difflib.get_close_matches(key, self.parameters, n=1, cutoff=0.6)
         hint = f"; did you mean {close[0]!r}?" if close else ""
-        raise error(f"{where}: unknown parameter {key!r} for preset {self.preset!r}{hint}")
+        raise error(f"{where}: unknown parameter {shorten(key)} for preset {self.preset!r}{hint}")
 
     def coerce(
         self, values: Mapping[str, Any], where: str, error: type[FrenetError]
@@ -288,7 +374,7 @@ def parse_sets(table: ParameterTable, items: Iterable[str]) -> dict[str, Any]:
     for item in items:
         key, equals, raw = item.partition("=")
         if not equals or not key.strip():
-            raise UsageError(f"--set {item!r}: expected KEY=VALUE")
+            raise UsageError(f"--set {shorten(item)}: expected KEY=VALUE")
         key = key.strip()
         values.update(table.coerce({key: raw.strip()}, "--set", UsageError))
     return values
@@ -314,7 +400,9 @@ def read_params_file(path: str | Path, table: ParameterTable) -> dict[str, Any]:
     values = dict(document)
     named = values.pop("preset", None)
     if named is not None and named != table.preset:
-        raise DataError(f"{path}: preset: the file is for preset {named!r}, not {table.preset!r}")
+        raise DataError(
+            f"{path}: preset: the file is for preset {shorten(named)}, not {table.preset!r}"
+        )
     return table.coerce(values, str(path), DataError)
 
 

@@ -232,3 +232,67 @@ def test_every_bogie_parameter_names_its_source() -> None:
     assert (
         parameter_table("three-piece").parameters["spring_spacing_m"].source.startswith("chosen:")
     )
+
+
+def test_every_parameter_has_a_physical_range_holding_its_default() -> None:
+    for preset in ("wheelset", "wheelset-p1", "cone", "three-piece", "y25"):
+        for parameter in parameter_table(preset).parameters.values():
+            if parameter.kind == "text":
+                continue
+            low, _, high = parameter.limits()
+            assert math.isfinite(low), parameter.name
+            assert math.isfinite(high), parameter.name
+            if parameter.default is not None:
+                assert low <= parameter.default <= high, parameter.name
+
+
+@pytest.mark.parametrize(
+    ("preset", "text", "message"),
+    [
+        ("wheelset", "gravity_mps2: " + "1" + "0" * 400 + "\n",
+         "gravity_mps2: an integer of about 401 digits is too large for any parameter"),
+        ("wheelset", "gravity_mps2: 18446744073709551616\n",
+         "gravity_mps2: 18446744073709551616 is outside the physical range ≥ 0.1 and ≤ 30 m/s2"),
+        ("wheelset", "spin_deviation_radps: 1.0e+308\n",
+         "spin_deviation_radps: 1e\\+308 is outside the physical range ≥ -100 and ≤ 100 rad/s"),
+        ("wheelset", "lateral_offset_m: -1.0e+308\n", "lateral_offset_m: -1e\\+308 is outside"),
+        ("wheelset", "sample_rate_hz: 9223372036854775808\n",
+         "sample_rate_hz: 9223372036854775808 is outside the physical range ≥ 0.1 and ≤ 10000 Hz"),
+        ("wheelset", "mass_kg: 1.0e+300\n", "mass_kg: 1e\\+300 is outside the physical range > 0"),
+        ("three-piece", "wheel_rail_friction: 1.0e+9\n",
+         "wheel_rail_friction: 1000000000.0 is outside the physical range > 0 and ≤ 2$"),
+        ("three-piece", "wheelset_mass_kg: 1.0e+308\n", "≤ 200000 kg"),
+        ("three-piece", "bearing_stiffness_n_per_m: 20000 kN/mm\n", "≤ 1e\\+10 N/m"),
+        ("three-piece", "springs_per_side: 0\n",
+         "springs_per_side: must be greater than 0, got 0"),
+        ("three-piece", "springs_per_side: 1000\n", "springs_per_side: 1000 is outside"),
+    ],
+)  # fmt: skip
+def test_values_outside_their_physical_range_are_refused(
+    tmp_path: Path, preset: str, text: str, message: str
+) -> None:
+    path = tmp_path / "extreme.yaml"
+    path.write_text(text)
+    with pytest.raises(DataError, match=message) as caught:
+        read_params_file(path, parameter_table(preset))
+    assert "\n" not in str(caught.value)
+    assert str(caught.value).startswith(f"{path}: ")
+    assert len(str(caught.value)) < len(str(path)) + 120
+
+
+def test_set_items_outside_their_range_name_the_item() -> None:
+    with pytest.raises(UsageError, match=r"^--set: gravity_mps2: '1e9' is outside the physical"):
+        parse_sets(parameter_table("wheelset"), ["gravity_mps2=1e9"])
+    assert parse_sets(parameter_table("wheelset"), ["gravity_mps2=30"]) == {"gravity_mps2": 30}
+
+
+def test_long_keys_and_values_are_quoted_short(tmp_path: Path) -> None:
+    path = tmp_path / "long.json"
+    path.write_text(json.dumps({"roll_inertia" + "0" * 300 + "_kgm2": 1.0}))
+    short = "unknown parameter 'roll_inertia0+\\.\\.\\.0+_kgm2'"
+    with pytest.raises(DataError, match=short) as caught:
+        read_params_file(path, parameter_table("wheelset"))
+    assert len(str(caught.value)) < len(str(path)) + 150
+    with pytest.raises(UsageError) as caught:
+        parse_sets(THREE_PIECE, ["wheelbase_m=" + "x" * 500])
+    assert len(str(caught.value)) < 150
