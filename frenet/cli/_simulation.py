@@ -97,8 +97,10 @@ def run_simulate(
         preset: A preset of :data:`frenet.sim.PRESETS` (``three-piece``, ``y25``,
             ``wheelset``...).
         track: Track preset name or track file (default ``seed-300m``).
-        speed: Forward speed in m/s (default: the preset's, 17.4 for the bogies).
-        rate_hz: Recording rate in Hz (default 200).
+        speed: Forward speed in m/s, 0.1 … 150 (default: the preset's, 17.4 for the
+            bogies).
+        rate_hz: Recording rate in Hz, at most 10 kHz (default 200); duration × rate at
+            most 10 million samples.
         sets: ``KEY=VALUE`` overrides (values in SI or ``"<number> <unit>"``).
         params: A YAML or JSON parameter file (applied before ``sets``).
         out: Output file or directory (module docstring); None writes nothing.
@@ -117,11 +119,18 @@ def run_simulate(
     """
     from frenet.progress import progress_bar
     from frenet.sim.run import DEFAULT_SPEEDS_MPS, parameter_table, simulate
-    from frenet.sim.session import live_sample, planned_duration, positive, run_values
+    from frenet.sim.session import (
+        check_samples,
+        live_sample,
+        planned_duration,
+        run_values,
+        speed_option,
+    )
     from frenet.track import resolve_track
 
-    values = run_values(parameter_table(preset), sets, params, rate_hz)
-    speed_mps = positive(speed, "--speed", "m/s")
+    table = parameter_table(preset)
+    values = run_values(table, sets, params, rate_hz)
+    speed_mps = speed_option(speed)
     speed_mps = DEFAULT_SPEEDS_MPS[preset] if speed_mps is None else speed_mps
     track_model = resolve_track(track or "seed-300m")
     kind = None if out is None else output_kind(Path(out))
@@ -140,6 +149,7 @@ def run_simulate(
             live.log(t, positions, series)
 
     total = planned_duration(preset, track_model, speed_mps, values)
+    check_samples(table, values, total)
     try:
         with progress_bar(f"simulating {preset}", total, enabled=progress) as advance:
             recording = simulate(

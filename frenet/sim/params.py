@@ -125,7 +125,7 @@ PHYSICAL_RANGES: dict[str, tuple[float, float]] = {
     "wheel_rail_friction": (0.0, 2.0),
     "wedge_friction": (0.0, 2.0),
     "lenoir_friction": (0.0, 2.0),
-    "rtol": (1e-10, 0.1),
+    "rtol": (1e-12, 0.1),
     "rail_inclination": (0.0, 0.25),
     "springs_per_side": (1.0, 20.0),
     "springs_per_axle_box": (1.0, 20.0),

@@ -1,7 +1,9 @@
 """What a simulator run uses and shows: its parameter values, its summary, its live view.
 
 Parameters come from the preset (:func:`frenet.sim.run.parameter_table`), then a parameter
-file, then ``KEY=VALUE`` items, then the recording rate (:func:`run_values`);
+file, then ``KEY=VALUE`` items, then the recording rate (:func:`run_values`), each within
+its physical range; :func:`speed_option` and :func:`check_samples` bound the speed and the
+size of the recording before anything is simulated;
 :func:`write_params` writes the parameters such a run uses to a file to edit and pass back.
 :func:`live_sample` turns a running model's state into body positions and series for a
 live viewer; :func:`summary_lines` describes a finished run in a few lines.
@@ -16,20 +18,30 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from frenet.errors import UsageError
+from frenet.errors import UsageError, shorten
 from frenet.trajectory import Recording
 
 if TYPE_CHECKING:
     from frenet.sim.params import ParameterTable
 
 __all__ = [
+    "MAX_SAMPLES",
+    "SPEED_RANGE_MPS",
+    "check_samples",
     "live_sample",
     "planned_duration",
     "positive",
     "run_values",
+    "speed_option",
     "summary_lines",
     "write_params",
 ]
+
+#: Forward speeds a run may have, in m/s (walking pace to 540 km/h).
+SPEED_RANGE_MPS: tuple[float, float] = (0.1, 150.0)
+
+#: Most samples per body a run may record (duration × rate): 10 million rows.
+MAX_SAMPLES = 10_000_000
 
 
 def planned_duration(preset: str, track: Any, speed: float, values: dict[str, Any]) -> float:
@@ -111,10 +123,33 @@ def positive(value: float | None, option: str, unit: str) -> float | None:
     return float(value)
 
 
+def speed_option(value: float | None) -> float | None:
+    """Return ``--speed`` in m/s (None when not given).
+
+    Raises:
+        UsageError: If it is not a positive number within :data:`SPEED_RANGE_MPS`.
+    """
+    speed = positive(value, "--speed", "m/s")
+    low, high = SPEED_RANGE_MPS
+    if speed is not None and not low <= speed <= high:
+        raise UsageError(
+            f"--speed {shorten(value)} is outside the physical range ≥ {low:g} and ≤ {high:g} m/s"
+        )
+    return speed
+
+
 def run_values(
     table: ParameterTable, sets: Sequence[str], params: Path | None, rate_hz: float | None
 ) -> dict[str, Any]:
-    """The overrides of a run in SI: the parameter file, then ``sets``, then the rate."""
+    """The overrides of a run in SI: the parameter file, then ``sets``, then the rate.
+
+    Every value is within its physical range (:meth:`~frenet.sim.params.Parameter.limits`),
+    ``--rate`` too.
+
+    Raises:
+        DataError: For a bad parameter file.
+        UsageError: For a bad ``--set`` item or rate.
+    """
     from frenet.sim.params import parse_sets, read_params_file
 
     values: dict[str, Any] = {}
@@ -123,8 +158,30 @@ def run_values(
     values.update(parse_sets(table, sets))
     rate = positive(rate_hz, "--rate", "Hz")
     if rate is not None:
-        values["sample_rate_hz"] = rate
+        rate_parameter = table.parameters["sample_rate_hz"]
+        values["sample_rate_hz"] = rate_parameter.coerce(rate, "--rate", UsageError)
     return values
+
+
+def check_samples(table: ParameterTable, values: dict[str, Any], duration_s: float) -> None:
+    """Refuse a run that would record more than :data:`MAX_SAMPLES` samples per body.
+
+    Args:
+        table: The preset's parameters.
+        values: The run's overrides in SI (:func:`run_values`).
+        duration_s: The simulated time in s (:func:`planned_duration`).
+
+    Raises:
+        UsageError: If duration × recording rate exceeds :data:`MAX_SAMPLES`.
+    """
+    rate = float({**table.defaults(), **values}["sample_rate_hz"])
+    samples = duration_s * rate
+    if samples > MAX_SAMPLES:
+        raise UsageError(
+            f"the run would record {samples:.3g} samples per body ({duration_s:.3g} s at "
+            f"{rate:g} Hz); at most {MAX_SAMPLES:.0e}: lower the rate (--rate, "
+            "sample_rate_hz) or the duration (duration_s)"
+        )
 
 
 def write_params(

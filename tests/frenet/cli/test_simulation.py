@@ -79,13 +79,19 @@ def test_an_existing_directory_is_replaced_only_if_it_is_a_bag(tmp_path: Path) -
         ({"out": Path("/no/such/dir/run.mcap")}, UsageError, "does not exist"),
         ({"speed": -3.0}, UsageError, "--speed must be a positive number of m/s"),
         ({"rate_hz": 0.0}, UsageError, "--rate must be a positive number of Hz"),
+        ({"rate_hz": 1e9}, UsageError, "--rate: 1000000000.0 is outside the physical range"),
+        ({"speed": 1e9}, UsageError, "--speed 1000000000.0 is outside the physical range"),
+        ({"speed": 0.01}, UsageError, "--speed 0.01 is outside .* ≥ 0.1 and ≤ 150 m/s"),
+        ({"sets": ["gravity_mps2=1e9"]}, UsageError, "--set: gravity_mps2: '1e9' is outside"),
+        ({"sets": [], "speed": 0.1, "rate_hz": 1e4}, UsageError,
+         "would record .* samples per body .* at most 1e\\+07"),
         ({"sets": ["bolster_mass_kg=-1"]}, UsageError, "--set: bolster_mass_kg: must be"),
         ({"sets": ["springs=3"]}, UsageError, "--set: unknown parameter 'springs'"),
         ({"track": "nowhere-9km"}, UsageError, "unknown track 'nowhere-9km'"),
         ({"params": Path("missing.yaml")}, DataError, "no such parameter file"),
         ({"spawn": True, "connect": "rerun+http://x"}, UsageError, "at most one of"),
     ],
-)
+)  # fmt: skip
 def test_bad_requests_fail_before_simulating(
     options: dict, error: type[Exception], message: str
 ) -> None:
