@@ -2,8 +2,9 @@
 
 One table per preset of :data:`frenet.sim.PRESETS`, from
 :func:`frenet.sim.run.parameter_table`: every parameter with its default, its unit (read
-from its name) and where the value comes from (the seed's section, or "chosen" with the
-reason); then the unit spellings a value may be given in (:data:`frenet.sim.params.UNITS`).
+from its name), its admissible range (:meth:`frenet.sim.params.Parameter.limits`) and where
+the value comes from (the seed's section, or "chosen" with the reason); then the unit
+spellings a value may be given in (:data:`frenet.sim.params.UNITS`).
 ``tests/test_docs.py`` checks that the committed page is what this script writes.
 
 Run: ``python docs/make_parameters.py`` (writes the page) or ``python docs/make_parameters.py
@@ -50,6 +51,12 @@ def render() -> str:
         " as keyword arguments, in a `sim:` query, or in a YAML/JSON parameter file"
         " (`params=`). See the [user guide](user-guide.md#simulator-presets-and-parameters).",
         "",
+        "Every number has a physical range, in the unit of its name: a value outside it (a"
+        " negative mass, a coefficient of friction above 2, a gravity of 1e9 m/s2) is refused"
+        " in one line naming the file or `--set` item, the key, the value and the range, before"
+        " anything is simulated. `frenet simulate` also takes `--speed` from 0.1 to 150 m/s"
+        " and records at most 10 million samples per body (duration × rate).",
+        "",
     ]
     for preset in PRESETS:
         table = parameter_table(preset)
@@ -58,13 +65,14 @@ def render() -> str:
             "",
             f"Default speed {DEFAULT_SPEEDS_MPS[preset]:g} m/s.",
             "",
-            "| parameter | default | unit | source |",
-            "|---|---|---|---|",
+            "| parameter | default | unit | range | source |",
+            "|---|---|---|---|---|",
         ]
         for parameter in table.parameters.values():
             unit = unit_of(parameter.name) or ("text" if parameter.kind == "text" else "1")
+            span = "" if parameter.kind == "text" else parameter.range_text()
             lines.append(
-                f"| `{parameter.name}` | {_value(parameter.default)} | {unit} "
+                f"| `{parameter.name}` | {_value(parameter.default)} | {unit} | {span} "
                 f"| {_cell(parameter.source)} |"
             )
         lines.append("")
