@@ -137,7 +137,7 @@ PHYSICAL_RANGES: dict[str, tuple[float, float]] = {
     "lateral_offset_m": (-0.1, 0.1),
     "overlap_limit_m": (0.0, 0.05),
     "yaw_rad": (-0.1, 0.1),
-    "lateral_velocity_mps": (-10.0, 10.0),
+    "lateral_velocity_mps": (-2.0, 2.0),
     "friction_velocity_mps": (0.0, 1.0),
     "yaw_rate_radps": (-10.0, 10.0),
     "spin_deviation_radps": (-100.0, 100.0),
@@ -147,7 +147,7 @@ PHYSICAL_RANGES: dict[str, tuple[float, float]] = {
 UNIT_RANGES: dict[str, tuple[float, float]] = {
     "kg": (0.0, 2e5),
     "kg m2": (0.0, 1e6),
-    "N/m": (0.0, 1e10),
+    "N/m": (0.0, 1e9),
     "N s/m": (0.0, 1e8),
     "N": (-1e7, 1e7),
     "m": (0.0, 20.0),

@@ -262,7 +262,7 @@ def test_every_parameter_has_a_physical_range_holding_its_default() -> None:
         ("three-piece", "wheel_rail_friction: 1.0e+9\n",
          "wheel_rail_friction: 1000000000.0 is outside the physical range > 0 and ≤ 2$"),
         ("three-piece", "wheelset_mass_kg: 1.0e+308\n", "≤ 200000 kg"),
-        ("three-piece", "bearing_stiffness_n_per_m: 20000 kN/mm\n", "≤ 1e\\+10 N/m"),
+        ("three-piece", "bearing_stiffness_n_per_m: 2000 kN/mm\n", "≤ 1e\\+09 N/m"),
         ("three-piece", "springs_per_side: 0\n",
          "springs_per_side: must be greater than 0, got 0"),
         ("three-piece", "springs_per_side: 1000\n", "springs_per_side: 1000 is outside"),
