@@ -143,8 +143,8 @@ def classify(execution: Execution, memory_mb: float) -> tuple[str, tuple[str, ..
         klass = "crash"
     elif execution.exception is not None:
         klass = "traceback"
-    elif execution.peak_mb > memory_mb:
-        klass = "memory"
+    elif execution.peak_mb > memory_mb or any("out of memory" in line for line in errors):
+        klass = "memory"  # the CLI turns a MemoryError into one line: still a memory outcome
     elif execution.status == 0:
         klass = "ok"
     elif (

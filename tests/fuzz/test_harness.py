@@ -6,6 +6,8 @@ from __future__ import annotations
 import random
 from pathlib import Path
 
+import numpy as np
+import pandas as pd
 import pytest
 from fuzz import campaign, mutate
 from fuzz.runner import Execution, Runner, classify
@@ -77,9 +79,13 @@ def test_runner_bounds_time_and_memory(tmp_path: Path) -> None:
         ["simulate", "wheelset", "-q", "--set", "duration_s=0.05"],
     ]
     with Runner(seconds=2.0, memory_mb=256, warm=warm) as runner:
-        memory = runner.run(["track", "seed-300m", "-q", "--step", "1e-6"], tmp_path)
-        assert classify(memory, 256)[0] == "memory"
-        assert memory.project_frame() is not None
+        t = np.arange(2_000_000) * 1e-3
+        big = tmp_path / "big.csv"
+        pd.DataFrame({"time_s": t, "x_m": 10 * t, "y_m": np.sin(t), "z_m": 0.0}).to_csv(
+            big, index=False
+        )
+        memory = runner.run(["analyze", str(big), "-q"], tmp_path)
+        assert classify(memory, 256)[0] == "memory"  # the one "out of memory" line
         hang = runner.run(["simulate", "wheelset", "-q", "--set", "max_step_s=1e-7"], tmp_path)
         assert classify(hang, 256)[0] == "hang"
         assert hang.exception == "Timeout"
