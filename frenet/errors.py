@@ -47,9 +47,11 @@ def shorten(value: object, limit: int = 80) -> str:
         value: Any value read from an input.
         limit: The longest result, in characters.
     """
-    if isinstance(value, int) and value.bit_length() > 1000:  # repr refuses > 4300 digits
-        return f"an integer of {int(value.bit_length() * 0.30103) + 1} digits"
-    text = _SHORT.repr(value)
+    try:
+        text = _SHORT.repr(value)
+    except ValueError:  # an integer over the int-to-string conversion limit (4300 digits)
+        digits = int(value.bit_length() * 0.30103) + 1 if isinstance(value, int) else 0
+        return f"an integer of about {digits} digits" if digits else "a value too long to print"
     text = "".join(c if c.isprintable() else f"\\x{ord(c):02x}" for c in text)
     return text if len(text) <= limit else text[: limit - 1] + "…"
 

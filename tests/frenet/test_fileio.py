@@ -251,4 +251,4 @@ def test_shorten_keeps_messages_short_and_printable() -> None:
     assert "\x00" not in escaped
     assert "\\x1b" in escaped
     assert len(shorten(list(range(10**6)))) < 40
-    assert shorten(10**5000) == "an integer of 5001 digits"
+    assert shorten(10**5000) == "an integer of about 5001 digits"
