@@ -58,7 +58,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from frenet.errors import DataError, DataWarning, UsageError, printable
+from frenet.errors import DataError, DataWarning, UsageError, printable, shorten
 from frenet.fileio import atomic_path
 from frenet.trajectory import Recording, Trajectory
 from ingest.timebase import regularize_time
@@ -511,7 +511,8 @@ class _Table:
             return groups
         if wanted not in groups:
             raise UsageError(
-                f"{self.source.path}: no body {wanted!r}; bodies are {', '.join(groups)}"
+                f"{self.source.path}: no body {shorten(wanted)}; bodies are "
+                f"{', '.join(printable(name, 40) for name in list(groups)[:20])}"
             )
         return {wanted: groups[wanted]}
 
@@ -581,7 +582,7 @@ def _trajectory(
 ) -> Trajectory:
     """Build one body's Trajectory from its data rows (None: all rows)."""
     path = table.source.path
-    where = f'{path}: body "{name}"' if several else str(path)
+    where = f'{path}: body "{printable(name)}"' if several else str(path)
     if rows is not None and rows.size < _MIN_ROWS:
         raise DataError(f"{where}: only {rows.size} data row; need at least {_MIN_ROWS}")
     mass = None

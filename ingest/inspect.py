@@ -77,7 +77,10 @@ class TopicSummary:
         span = self.span_s
         if span is None or span <= 0 or self.count < 2:
             return None
-        return (self.count - 1) / span
+        try:
+            return (self.count - 1) / span
+        except OverflowError:  # a count from a damaged index, too large for a float
+            return None
 
 
 @dataclass(frozen=True)

@@ -616,3 +616,13 @@ def test_huge_integers_and_control_characters_give_short_printable_errors(tmp_pa
     with pytest.raises(DataError, match=r"columns are: \\x00col0, .*\(80 more\)$") as caught:
         read_csv(header)
     assert "\x00" not in str(caught.value)
+
+
+def test_body_names_from_the_file_are_quoted_printable(tmp_path: Path) -> None:
+    path = tmp_path / "bodies.csv"
+    path.write_text("body,time_s,x_m,y_m,z_m\n\x1b[2Jred,0,0,0,0\nok,0,0,0,0\nok,1,1,0,0\n")
+    with pytest.raises(DataError) as caught:
+        read_csv(path)
+    message = str(caught.value)
+    assert 'body "\\x1b[2Jred": only 1 data row' in message
+    assert "\x1b" not in message

@@ -166,3 +166,18 @@ def test_other_inputs(tmp_path: Path) -> None:
     with pytest.raises(DataError) as excinfo:
         inspect_path(tmp_path / "missing.mcap")
     assert str(excinfo.value) == f"{tmp_path / 'missing.mcap'}: no such file or directory"
+
+
+def test_a_count_too_large_for_a_float_has_no_rate() -> None:
+    from ingest.inspect import TopicSummary
+
+    summary = TopicSummary(
+        topic="/a",
+        message_type="geometry_msgs/PoseStamped",
+        encoding="cdr",
+        count=10**400,
+        start_ns=0,
+        end_ns=1_000_000_000,
+        readable="no",
+    )
+    assert summary.rate_hz is None
