@@ -107,7 +107,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         warnings.showwarning = _show_warning
         try:
             with staged_outputs():  # every output appears at the end, or none does
-                status: int = args.run(args)
+                try:
+                    status: int = args.run(args)
+                except BrokenPipeError:  # the summary's reader stopped (| head): keep outputs
+                    os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+                    status = EXIT_OK
         except _Terminated:
             print("frenet: terminated; no output was written", file=sys.stderr)
             return EXIT_TERMINATED

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from cli_run import assert_one_line_error, frenet_cli, write_circle_csv
+from cli_run import SAMPLES, assert_one_line_error, frenet_cli, write_circle_csv
 
 
 @pytest.mark.parametrize(
@@ -79,3 +79,18 @@ def test_out_of_memory_is_one_line_and_status_1(tmp_path: Path) -> None:
         check=False,
     )
     assert_one_line_error(result, 1, "out of memory")
+
+
+def test_outputs_are_kept_when_the_summary_reader_stops(tmp_path: Path) -> None:
+    out = tmp_path / "out.csv"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "frenet", "analyze", SAMPLES / "wheelset_ros2.mcap", "--out", out],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    assert process.stdout is not None
+    process.stdout.close()  # like `| head` that has stopped reading: printing fails with EPIPE
+    _, stderr = process.communicate(timeout=120)
+    assert process.returncode == 0, stderr
+    assert b"Traceback" not in stderr
+    assert out.is_file()
