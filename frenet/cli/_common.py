@@ -100,6 +100,8 @@ def check_output(path: Path | None, option: str, suffixes: Sequence[str] = ()) -
             f"{option} {path}: cannot write {suffix or 'suffix-less'!r} files; "
             f"use {', '.join(suffixes)}"
         )
+    if path.is_dir():
+        raise UsageError(f"{option} {path}: is a directory, not a file")
     parent = path.parent
     if not parent.is_dir():
         raise UsageError(f"{option} {path}: output directory {str(parent)!r} does not exist")

@@ -185,12 +185,14 @@ def test_up_minus_y_as_a_separate_argument(tmp_path: Path) -> None:
 
 def test_outputs_are_checked_before_the_input_is_read(tmp_path: Path) -> None:
     missing_input = tmp_path / "missing.mcap"
+    (tmp_path / "folder.csv").mkdir()
     for args, part in (
         (["--out", tmp_path / "out.txt"], "--out"),
         (["--out", tmp_path / "no" / "out.csv"], "does not exist"),
         (["--summary", tmp_path / "s.yaml"], "--summary"),
         (["--rrd", tmp_path / "r.mcap"], "--rrd"),
         (["--report", tmp_path / "nodir" / "r.html"], "--report"),
+        (["--out", tmp_path / "folder.csv"], "is a directory"),
     ):
         result = frenet_cli("analyze", missing_input, *args)
         assert_one_line_error(result, 2, part)
