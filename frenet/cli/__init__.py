@@ -131,9 +131,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         except KeyboardInterrupt:
             print("frenet: interrupted; no output was written", file=sys.stderr)
             return EXIT_INTERRUPTED
-        except BrokenPipeError:  # output piped into a reader that stopped (| head)
-            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-            return EXIT_OK
         except OSError as exc:
             print(f"frenet: error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
             return EXIT_DATA
