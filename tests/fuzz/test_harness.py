@@ -78,14 +78,16 @@ def test_runner_bounds_time_and_memory(tmp_path: Path) -> None:
         ["track", "seed-300m", "-q"],
         ["simulate", "wheelset", "-q", "--set", "duration_s=0.05"],
     ]
-    with Runner(seconds=2.0, memory_mb=256, warm=warm) as runner:
-        t = np.arange(2_000_000) * 1e-3
-        big = tmp_path / "big.csv"
-        pd.DataFrame({"time_s": t, "x_m": 10 * t, "y_m": np.sin(t), "z_m": 0.0}).to_csv(
-            big, index=False
-        )
+    t = np.arange(2_000_000) * 1e-3
+    big = tmp_path / "big.csv"
+    pd.DataFrame({"time_s": t, "x_m": 10 * t, "y_m": np.sin(t), "z_m": 0.0}).to_csv(
+        big, index=False
+    )
+    # Reading 2e6 rows takes seconds on a loaded machine: time enough to reach the memory limit.
+    with Runner(seconds=120.0, memory_mb=256, warm=warm) as runner:
         memory = runner.run(["analyze", str(big), "-q"], tmp_path)
         assert classify(memory, 256)[0] == "memory"  # the one "out of memory" line
+    with Runner(seconds=2.0, memory_mb=256, warm=warm) as runner:
         hang = runner.run(["simulate", "wheelset", "-q", "--set", "max_step_s=1e-7"], tmp_path)
         assert classify(hang, 256)[0] == "hang"
         assert hang.exception == "Timeout"
